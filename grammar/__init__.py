@@ -1,0 +1,1 @@
+"""The SPEL+ grammar, shipped as package data (spel.grammar)."""

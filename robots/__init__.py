@@ -1,0 +1,1 @@
+"""Robot models (URDF + controller TOML), shipped as package data (spel.robots)."""

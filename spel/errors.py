@@ -1,0 +1,142 @@
+"""Every error a user can cause, as a SPEL+ error with Epson's number, a source span and a message.
+
+The numbers live in one table, :data:`ERRORS`. Numbers marked ``epson`` are documented by Epson (Language
+Reference, User's Guide); numbers marked ``project`` are this project's choice where Epson documents none
+(see docs/semantics.md, "Error numbers").
+
+Control flow (Exit, Return, task quit) is *not* an error: see :mod:`spel.interp.control`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Span:
+    """A place in a source file: 1-based line and column, end exclusive (``end_col`` is one past the last)."""
+
+    file: str
+    line: int
+    col: int = 0
+    end_line: int = 0
+    end_col: int = 0
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}" if self.col else f"{self.file}:{self.line}"
+
+
+#: number -> (source, message). ``source`` is "epson" (documented by Epson) or "project" (our choice).
+ERRORS: dict[int, tuple[str, str]] = {
+    # 2000s: statements and runtime (Epson, Language Reference error table)
+    2020: ("epson", "Call nesting too deep: the call table is full"),
+    2021: ("epson", "Stack area too small"),
+    2200: ("epson", "Robot is in use by another task"),
+    2201: ("epson", "Robot does not exist"),
+    2203: ("epson", "Cannot clear local 0"),
+    2206: ("epson", "Cannot clear the tool in use"),
+    2207: ("epson", "Cannot clear tool 0"),
+    2208: ("epson", "Cannot clear ECP 0"),
+    2209: ("epson", "Cannot clear the ECP in use"),
+    2222: ("epson", "Local coordinate system is not defined"),
+    2223: ("epson", "Local number out of range (1-15)"),
+    2229: ("epson", "Tool number out of range (0-15)"),
+    2230: ("epson", "Tool is not defined"),
+    2231: ("epson", "ECP number out of range (0-15)"),
+    2232: ("epson", "ECP is not defined"),
+    2237: ("epson", "Pallet number out of range"),
+    2238: ("epson", "Pallet is not defined"),
+    2240: ("epson", "Array subscript beyond the declared range"),
+    2241: ("epson", "Array dimensions do not match the declaration"),
+    2242: ("epson", "Division by zero"),
+    2243: ("epson", "Overflow"),
+    2244: ("epson", "Underflow"),
+    2246: ("epson", "Domain error (Tan)"),
+    2247: ("epson", "Negative array subscript"),
+    2252: ("epson", "Type mismatch"),
+    2253: ("epson", "Cannot compare a string with a number"),
+    2262: ("epson", "Robot number out of range"),
+    2263: ("epson", "Output number out of range"),
+    2264: ("epson", "Command argument out of range"),
+    2265: ("epson", "Joint number out of range (1-9)"),
+    2266: ("epson", "Wait time out of range"),
+    2270: ("epson", "Parallel processing D value out of range (0-100)"),
+    2274: ("epson", "Domain error (Asin)"),
+    2275: ("epson", "Domain error (Acos)"),
+    2276: ("epson", "Domain error (Sqr)"),
+    2280: ("epson", "Wait timed out (TMOut)"),
+    2370: ("epson", "String longer than 255 characters"),
+    2380: ("epson", "For...Next Step is 0"),
+    2383: ("epson", "Return without GoSub"),
+    2386: ("epson", "EResume without OnErr"),
+    2513: ("epson", "Point label is not defined"),
+    2532: ("epson", "Cannot calculate the point position because of undefined data"),
+    2559: ("epson", "Motor is off"),
+    # 3000s: build (compile) errors
+    3000: ("project", "Syntax error"),
+    3001: ("project", "Block structure error"),
+    3002: ("project", "Function is not defined"),
+    3003: ("project", "Function is defined twice"),
+    3004: ("project", "Variable is not declared"),
+    3005: ("project", "Cannot read the file"),
+    3006: ("project", "Command is parsed but not emulated"),
+    3108: ("epson", "Undefined label"),
+    # 4000s: motion
+    4001: ("project", "Target is outside the joint range"),
+    4005: ("epson", "Current Z is above the LimZ value (Jump)"),
+    4010: ("project", "Target cannot be reached: no inverse kinematics solution"),
+    4011: ("project", "CP path crosses a singularity (the arm configuration would flip)"),
+    4012: ("project", "Joint speed limit exceeded on a CP path"),
+    4013: ("project", "Arc points are collinear or coincident: the circle is not defined"),
+    4014: ("project", "Motion command is not supported on this robot"),
+    4035: ("project", "Only the tool orientation changes: use ROT"),
+    # 7000s: points and files
+    7003: ("project", "Point file is malformed"),
+    7007: ("epson", "Point is not defined"),
+}
+
+
+class SpelError(Exception):
+    """Root of every error a SPEL+ program or its user can cause.
+
+    Parameters
+    ----------
+    number : int
+        Epson's error number (table :data:`ERRORS`).
+    message : str, optional
+        What went wrong, naming the offending item; defaults to the table's text.
+    span : Span, optional
+        Where; filled in by the interpreter for runtime errors that do not know their statement.
+    """
+
+    def __init__(self, number: int, message: str | None = None, span: Span | None = None):
+        self.number = number
+        self.message = message or ERRORS.get(number, ("project", "Error"))[1]
+        self.span = span
+        super().__init__(self.message)
+
+    def format(self) -> str:
+        where = f"{self.span}: " if self.span else ""
+        return f"{where}error {self.number}: {self.message}"
+
+    def __str__(self) -> str:  # pragma: no cover - trivial
+        return self.format()
+
+
+class SpelSyntaxError(SpelError):
+    """A program does not parse, or its block structure is broken (3000s)."""
+
+    def __init__(self, message: str, span: Span | None = None, number: int = 3000, context: str = ""):
+        super().__init__(number, message, span)
+        self.context = context
+
+    def format(self) -> str:
+        text = super().format()
+        return f"{text}\n{self.context}" if self.context else text
+
+
+class SpelRuntimeError(SpelError):
+    """An error raised while a statement runs (2000s, 7000s, user errors 8000-8999)."""
+
+
+class MotionError(SpelRuntimeError):
+    """The controller refuses or stops a motion (4000s, 2559, frame errors)."""

@@ -1,0 +1,1 @@
+"""Kinematics: pose math (:mod:`frames`), robot models on Pinocchio (:mod:`robot`), inverse kinematics (:mod:`ik`)."""

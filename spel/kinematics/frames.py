@@ -1,0 +1,161 @@
+"""Pose math in SPEL+ units (mm, degrees), batch-friendly numpy.
+
+Conventions (docs/semantics.md, "Frames"):
+
+* A pose is a 4x4 homogeneous matrix ``A2B`` that maps coordinates in frame B to frame A
+  (``p_A = A2B @ p_B``); translations in mm.
+* Orientation R = Rz(U) . Ry(V) . Rx(W): U about Z, V about Y, W about X, in degrees (Epson's U/V/W).
+* Every homogeneous inverse is the closed form [R^T, -R^T t] (:func:`inv_pose`), never a general 4x4 inverse.
+
+Functions accept a single item or a stack along the first axis where it says "(..., 4, 4)".
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: Below this |cos V| the U/V/W extraction is at gimbal lock (V = +-90 deg) and U is set to 0.
+GIMBAL_EPS = 1e-9
+
+
+def rot_x(a_deg):
+    a = np.radians(a_deg)
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def rot_y(a_deg):
+    a = np.radians(a_deg)
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]])
+
+
+def rot_z(a_deg):
+    a = np.radians(a_deg)
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def rot_from_uvw(u, v, w):
+    """Rotation matrix, shape (..., 3, 3), from Epson U/V/W in degrees: R = Rz(U) Ry(V) Rx(W)."""
+    u, v, w = (np.radians(np.asarray(a, dtype=np.float64)) for a in (u, v, w))
+    cu, su, cv, sv, cw, sw = np.cos(u), np.sin(u), np.cos(v), np.sin(v), np.cos(w), np.sin(w)
+    R = np.empty(np.broadcast(u, v, w).shape + (3, 3))
+    R[..., 0, 0] = cu * cv
+    R[..., 0, 1] = cu * sv * sw - su * cw
+    R[..., 0, 2] = cu * sv * cw + su * sw
+    R[..., 1, 0] = su * cv
+    R[..., 1, 1] = su * sv * sw + cu * cw
+    R[..., 1, 2] = su * sv * cw - cu * sw
+    R[..., 2, 0] = -sv
+    R[..., 2, 1] = cv * sw
+    R[..., 2, 2] = cv * cw
+    return R
+
+
+def uvw_from_rot(R):
+    """Epson U/V/W in degrees, shape (..., 3), from rotation matrices (..., 3, 3).
+
+    V is in [-90, 90]; U and W in (-180, 180]. At gimbal lock (|cos V| < GIMBAL_EPS) U = 0 and W carries
+    the whole rotation about the shared axis, which is how the controller reports the 6-axis zero pose
+    (U 0, V -90, W -90).
+    """
+    R = np.asarray(R, dtype=np.float64)
+    r20 = np.clip(-R[..., 2, 0], -1.0, 1.0)
+    v = np.arcsin(r20)
+    cv = np.hypot(R[..., 0, 0], R[..., 1, 0])
+    lock = cv < GIMBAL_EPS
+    u = np.where(lock, 0.0, np.arctan2(R[..., 1, 0], R[..., 0, 0]))
+    w = np.where(lock, np.arctan2(-R[..., 1, 2], R[..., 1, 1]), np.arctan2(R[..., 2, 1], R[..., 2, 2]))
+    out = np.degrees(np.stack([u, v, w], axis=-1))
+    return out + 0.0  # turn -0.0 into 0.0 so printed values are stable
+
+
+def pose_from_xyzuvw(x, y, z, u=0.0, v=0.0, w=0.0):
+    """4x4 pose (mm) from X, Y, Z (mm) and U, V, W (deg); broadcasts to (..., 4, 4)."""
+    R = rot_from_uvw(u, v, w)
+    T = np.zeros(R.shape[:-2] + (4, 4))
+    T[..., :3, :3] = R
+    T[..., 0, 3] = x
+    T[..., 1, 3] = y
+    T[..., 2, 3] = z
+    T[..., 3, 3] = 1.0
+    return T
+
+
+def xyzuvw_from_pose(T):
+    """(..., 6) array of X, Y, Z (mm), U, V, W (deg) from poses (..., 4, 4)."""
+    T = np.asarray(T, dtype=np.float64)
+    return np.concatenate([T[..., :3, 3], uvw_from_rot(T[..., :3, :3])], axis=-1)
+
+
+def inv_pose(T):
+    """Closed-form inverse of homogeneous poses (..., 4, 4): [R^T, -R^T t] (the paper's eq. 8)."""
+    T = np.asarray(T, dtype=np.float64)
+    Rt = np.swapaxes(T[..., :3, :3], -1, -2)
+    out = np.zeros_like(T)
+    out[..., :3, :3] = Rt
+    out[..., :3, 3] = -np.einsum("...ij,...j->...i", Rt, T[..., :3, 3])
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def make_pose(R, t):
+    """Pose (..., 4, 4) from rotations (..., 3, 3) and translations (..., 3) in mm."""
+    R = np.asarray(R, dtype=np.float64)
+    t = np.asarray(t, dtype=np.float64)
+    shape = np.broadcast_shapes(R.shape[:-2], t.shape[:-1])
+    T = np.zeros(shape + (4, 4))
+    T[..., :3, :3] = R
+    T[..., :3, 3] = t
+    T[..., 3, 3] = 1.0
+    return T
+
+
+def skew(w):
+    w = np.asarray(w, dtype=np.float64)
+    K = np.zeros(w.shape[:-1] + (3, 3))
+    K[..., 0, 1], K[..., 0, 2] = -w[..., 2], w[..., 1]
+    K[..., 1, 0], K[..., 1, 2] = w[..., 2], -w[..., 0]
+    K[..., 2, 0], K[..., 2, 1] = -w[..., 1], w[..., 0]
+    return K
+
+
+def rot_from_axis_angle(axis, angle_rad):
+    """Rodrigues: rotations (..., 3, 3) about unit ``axis`` (3,) or (..., 3) by ``angle_rad`` (...)."""
+    angle = np.asarray(angle_rad, dtype=np.float64)
+    K = skew(np.broadcast_to(np.asarray(axis, dtype=np.float64), angle.shape + (3,)))
+    s = np.sin(angle)[..., None, None]
+    c = np.cos(angle)[..., None, None]
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def rotvec_from_rot(R):
+    """Rotation vector (axis * angle, radians), shape (3,), of one rotation matrix; angle in [0, pi]."""
+    R = np.asarray(R, dtype=np.float64)
+    c = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
+    angle = np.arccos(c)
+    if angle < 1e-12:
+        return np.zeros(3)
+    if np.pi - angle < 1e-6:
+        # Near 180 deg: axis from the symmetric part, sign fixed by the largest component.
+        M = (R + np.eye(3)) / 2.0
+        i = int(np.argmax(np.diag(M)))
+        axis = M[:, i] / np.sqrt(max(M[i, i], 1e-300))
+        return axis / np.linalg.norm(axis) * angle
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (2.0 * np.sin(angle))
+    return w * angle
+
+
+def rotation_angle_deg(R0, R1) -> float:
+    """Angle in degrees of the shortest rotation taking R0 to R1."""
+    return float(np.degrees(np.linalg.norm(rotvec_from_rot(np.asarray(R0).T @ np.asarray(R1)))))
+
+
+def slerp(R0, R1, s):
+    """Rotations (N, 3, 3) on the shortest path from R0 (s = 0) to R1 (s = 1); ``s`` of shape (N,)."""
+    s = np.asarray(s, dtype=np.float64)
+    rv = rotvec_from_rot(np.asarray(R0).T @ np.asarray(R1))
+    angle = np.linalg.norm(rv)
+    if angle < 1e-15:
+        return np.broadcast_to(np.asarray(R0, dtype=np.float64), s.shape + (3, 3)).copy()
+    return np.asarray(R0) @ rot_from_axis_angle(rv / angle, s * angle)

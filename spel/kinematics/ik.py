@@ -1,0 +1,356 @@
+"""Inverse kinematics: closed form for Epson 6-axis arms with a spherical wrist and for SCARAs, numeric
+(Pinocchio, damped least squares) for any other URDF.
+
+Every solver works on many poses at once. Joints are in SPEL+ units (deg, mm), poses are Tool 0 poses in mm.
+
+Configurations (Epson's point flags; docs/semantics.md, "Arm configuration"):
+
+* 6-axis: hand ``R`` (Righty) when the wrist centre is in front of J1 (the side the arm points to at J1 = 0),
+  ``L`` behind it; elbow ``A`` when the elbow is above the shoulder-wrist line, ``B`` below; wrist ``NF`` when
+  J5 >= 0, ``F`` when J5 < 0. J4Flag / J6Flag select the turn of J4 / J6 as the Language Reference defines.
+* SCARA: hand ``R`` when J2 < 0, ``L`` when J2 > 0.
+
+Multi-turn joints: a revolute solution is only known modulo 360 deg; the solver picks the value inside the
+joint range nearest to a reference (the previous sample on a path, the current joints for a target).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..errors import SpelError
+from .frames import inv_pose, rot_from_axis_angle
+
+#: Below this distance (mm) from J1's axis the wrist centre is at the shoulder singularity.
+SHOULDER_EPS = 1e-6
+#: Below this |sin J5| the wrist is singular (J4 and J6 turn about one line).
+WRIST_EPS = 1e-9
+
+
+@dataclass(frozen=True)
+class Config:
+    """Arm configuration flags of a point; ``None`` = not given (then the current configuration is kept)."""
+
+    hand: str | None = None  # "R" | "L"
+    elbow: str | None = None  # "A" | "B"
+    wrist: str | None = None  # "NF" | "F"
+    j4f: int | None = None
+    j6f: int | None = None
+
+    def merged(self, other: "Config") -> "Config":
+        """This config with its unset fields taken from ``other``."""
+        return Config(*(a if a is not None else b for a, b in zip(
+            (self.hand, self.elbow, self.wrist, self.j4f, self.j6f),
+            (other.hand, other.elbow, other.wrist, other.j4f, other.j6f))))
+
+    def flags_text(self) -> str:
+        parts = [f"/{f}" for f in (self.hand, self.elbow, self.wrist) if f]
+        if self.j4f:
+            parts.append(f"/J4F{self.j4f}")
+        if self.j6f:
+            parts.append(f"/J6F{self.j6f}")
+        return " ".join(parts)
+
+
+def nearest_turn(angle, ref, lo, hi):
+    """Values ``angle + k*360`` (deg) nearest to ``ref`` inside [lo, hi]; NaN where no turn fits."""
+    angle = np.asarray(angle, dtype=np.float64)
+    k = np.round((ref - angle) / 360.0)
+    best = angle + 360.0 * k
+    for shift in (0.0, 360.0, -360.0, 720.0, -720.0):
+        cand = angle + 360.0 * (k + shift / 360.0)
+        bad = (best < lo - 1e-9) | (best > hi + 1e-9)
+        ok = (cand >= lo - 1e-9) & (cand <= hi + 1e-9)
+        best = np.where(bad & ok, cand, best)
+    return np.where((best < lo - 1e-9) | (best > hi + 1e-9), np.nan, best)
+
+
+def unwrap_path(values, start):
+    """Make a path of angles (N,) continuous from ``start``: each value moved by 360-turns next to the last."""
+    seq = np.concatenate([[start], values])
+    return np.unwrap(seq, period=360.0)[1:]
+
+
+def j4flag_of(q4):
+    """Epson J4Flag: 0 when -180 <= J4 <= 180, 1 when |J4| > 180 (deg)."""
+    return np.where(np.abs(q4) > 180.0, 1, 0)
+
+
+def j6flag_of(q6):
+    """Epson J6Flag v: J6 in (-180(v+1), -180v] or (180v, 180(v+1)] (deg)."""
+    q6 = np.asarray(q6, dtype=np.float64)
+    return np.where(q6 > 0, np.ceil(q6 / 180.0) - 1, np.floor(-q6 / 180.0)).astype(int)
+
+
+def turn_with_flag(angle, flag, flag_of, lo, hi):
+    """The value ``angle + k*360`` (deg) inside [lo, hi] whose flag (``flag_of``) is ``flag``; NaN if none."""
+    base = (float(angle) + 180.0) % 360.0 - 180.0
+    for k in range(-4, 5):
+        cand = base + 360.0 * k
+        if lo - 1e-9 <= cand <= hi + 1e-9 and int(flag_of(cand)) == flag:
+            return cand
+    return np.nan
+
+
+class Solver:
+    """Interface: ``solve(T, q_ref, config, path)`` -> (q (N, n), ok (N,)); ``config_of(q)`` -> Config."""
+
+    def __init__(self, robot):
+        self.robot = robot
+
+    def config_of(self, q) -> Config:  # pragma: no cover - overridden
+        return Config()
+
+    def _turns(self, q, q_ref, path: bool, config: Config | None):
+        """Put every revolute joint on the turn nearest its reference, inside its range."""
+        r = self.robot
+        for j in range(r.n):
+            if r.prismatic[j]:
+                continue
+            if path:
+                q[:, j] = unwrap_path(q[:, j], q_ref[j])
+                out = (q[:, j] < r.range[j, 0] - 1e-9) | (q[:, j] > r.range[j, 1] + 1e-9)
+                q[out, j] = np.nan
+            else:
+                q[:, j] = nearest_turn(q[:, j], q_ref[j], r.range[j, 0], r.range[j, 1])
+        return q
+
+
+class SphericalWristSolver(Solver):
+    """Closed form for a 6-axis arm: J1 vertical, J2 and J3 parallel and horizontal, J4-J6 meeting in a point.
+
+    The geometry (shoulder, elbow, wrist centre, axes) is read from the model at zero joints (product of
+    exponentials, space frame), so any arm of this family (CX4, CX7, C8...) works without new code.
+    """
+
+    def __init__(self, robot):
+        super().__init__(robot)
+        origins, axes = zero_config_axes(robot)
+        self.w = axes
+        O2, O3, O4, O5, O6 = origins[1], origins[2], origins[3], origins[4], origins[5]
+        W0 = O5
+        T0 = robot.fk(np.zeros(robot.n))
+        self.R0 = T0[:3, :3]
+        ok = (np.allclose(np.abs(axes[0]), [0, 0, 1], atol=1e-9) and np.allclose(np.abs(axes[1]), [1, 0, 0], atol=1e-9)
+              and np.allclose(np.abs(axes[2]), [1, 0, 0], atol=1e-9)
+              and abs(origins[0][0]) < 1e-9 and abs(origins[0][1]) < 1e-9
+              and all(abs(o[0]) < 1e-9 for o in (O2, O3, W0))
+              and np.linalg.norm(np.cross(W0 - O4, axes[3])) < 1e-9 and np.linalg.norm(np.cross(W0 - O6, axes[5])) < 1e-9
+              and abs(np.dot(axes[3], axes[4])) < 1e-9 and np.linalg.norm(np.cross(axes[3], axes[5])) < 1e-9)
+        if not ok:
+            raise SpelError(3005, f"robot {robot.name}: not a spherical-wrist arm; use ik = \"numeric\"")
+        self.s1 = np.sign(axes[0][2])
+        self.s2, self.s3 = np.sign(axes[1][0]), np.sign(axes[2][0])
+        self.O2 = O2[1:]
+        self.a = (O3 - O2)[1:]
+        self.b = (W0 - O3)[1:]
+        self.v_flange = self.R0.T @ (T0[:3, 3] - W0)  # wrist centre -> flange, in the flange frame
+        y = axes[3]
+        x = axes[4]
+        self.B = np.stack([x, y, np.cross(x, y)], axis=1)
+        self.sigma6 = float(np.sign(np.dot(axes[5], axes[3])))
+
+    def config_of(self, q) -> Config:
+        q = np.asarray(q, dtype=np.float64)
+        T = self.robot.fk(q)
+        W = T[:3, 3] - T[:3, :3] @ self.v_flange
+        q1 = np.radians(q[0]) * self.s1
+        rho = -W[0] * np.sin(q1) + W[1] * np.cos(q1)
+        hand = "R" if rho >= 0 else "L"
+        th2 = np.radians(q[1]) * self.s2
+        e = _rot2(th2) @ self.a
+        d = np.array([rho, W[2]]) - self.O2
+        cross = d[0] * e[1] - d[1] * e[0]
+        above = cross * (1.0 if d[0] >= 0 else -1.0) >= 0
+        return Config(hand, "A" if above else "B", "NF" if q[4] >= 0 else "F",
+                      int(j4flag_of(q[3])), int(j6flag_of(q[5])))
+
+    def _arm(self, W, hand, elbow, q1_ref):
+        """J1-J3 (rad) for wrist centres W (N, 3) on one hand/elbow branch; NaN where unreachable."""
+        wx, wy, wz = W[:, 0], W[:, 1], W[:, 2]
+        r = np.hypot(wx, wy)
+        sgn = 1.0 if hand == "R" else -1.0
+        q1 = np.where(r < SHOULDER_EPS, q1_ref, np.arctan2(-sgn * wx, sgn * wy))
+        rho = sgn * r
+        d = np.stack([rho - self.O2[0], wz - self.O2[1]], axis=1)
+        a, b = self.a, self.b
+        A = a @ b
+        Bc = a[1] * b[0] - a[0] * b[1]
+        K = np.hypot(A, Bc)
+        C = (np.einsum("ij,ij->i", d, d) - a @ a - b @ b) / 2.0
+        cosarg = C / K
+        reach = np.abs(cosarg) <= 1.0 + 1e-12
+        acos = np.arccos(np.clip(cosarg, -1.0, 1.0))
+        base = np.arctan2(Bc, A)
+        out = []
+        for th3 in (base + acos, base - acos):
+            u1 = a[0] + b[0] * np.cos(th3) - b[1] * np.sin(th3)
+            u2 = a[1] + b[0] * np.sin(th3) + b[1] * np.cos(th3)
+            th2 = np.arctan2(d[:, 1], d[:, 0]) - np.arctan2(u2, u1)
+            e1 = a[0] * np.cos(th2) - a[1] * np.sin(th2)
+            e2 = a[0] * np.sin(th2) + a[1] * np.cos(th2)
+            cross = d[:, 0] * e2 - d[:, 1] * e1
+            above = cross * np.where(d[:, 0] >= 0, 1.0, -1.0) >= 0
+            out.append((th2, th3, above))
+        # pick, per sample, the solution whose elbow flag matches
+        want_above = elbow == "A"
+        th2 = np.where(out[0][2] == want_above, out[0][0], out[1][0])
+        th3 = np.where(out[0][2] == want_above, out[0][1], out[1][1])
+        q = np.stack([q1 * self.s1, th2 * self.s2, th3 * self.s3], axis=1)
+        q[~reach] = np.nan
+        return q
+
+    def _wrist(self, R_target, q123, wrist, q4_ref):
+        """J4-J6 (rad) for target rotations (N, 3, 3) given J1-J3 (rad) on one wrist branch."""
+        w = self.w
+        Rw = rot_from_axis_angle(w[0], q123[:, 0]) @ rot_from_axis_angle(w[1], q123[:, 1]) @ rot_from_axis_angle(w[2], q123[:, 2])
+        M = np.swapaxes(Rw, -1, -2) @ R_target @ self.R0.T
+        Mp = self.B.T @ M @ self.B  # = Ry(q4) Rx(q5) Ry(sigma q6)
+        cb = np.clip(Mp[:, 1, 1], -1.0, 1.0)
+        sb = np.sqrt(1.0 - cb * cb)
+        sgn = 1.0 if wrist == "NF" else -1.0
+        b = np.arctan2(sgn * sb, cb)
+        singular = sb < WRIST_EPS
+        a = np.arctan2(sgn * Mp[:, 0, 1], sgn * Mp[:, 2, 1])
+        c = np.arctan2(sgn * Mp[:, 1, 0], -sgn * Mp[:, 1, 2])
+        # at the singularity only a + c is known: keep J4 where it was
+        a_plus_c = np.arctan2(Mp[:, 0, 2], Mp[:, 0, 0])
+        a = np.where(singular, q4_ref, a)
+        c = np.where(singular, a_plus_c - q4_ref, c)
+        return np.stack([a, b, self.sigma6 * c], axis=1)
+
+    def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
+        T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
+        q_ref = np.asarray(q_ref, dtype=np.float64)
+        cfg = (config or Config()).merged(self.config_of(q_ref))
+        W = T[:, :3, 3] - np.einsum("nij,j->ni", T[:, :3, :3], self.v_flange)
+        q123 = self._arm(W, cfg.hand, cfg.elbow, np.radians(q_ref[0]) * self.s1)
+        q456 = self._wrist(T[:, :3, :3], np.nan_to_num(q123), cfg.wrist, np.radians(q_ref[3]))
+        q = np.degrees(np.concatenate([q123, q456], axis=1))
+        if not path and config is not None and (config.j4f is not None or config.j6f is not None):
+            rng = self.robot.range
+            if config.j4f is not None:
+                q[:, 3] = [turn_with_flag(v, config.j4f, j4flag_of, *rng[3]) for v in q[:, 3]]
+            if config.j6f is not None:
+                q[:, 5] = [turn_with_flag(v, config.j6f, j6flag_of, *rng[5]) for v in q[:, 5]]
+            for j in (0, 1, 2, 4):
+                q[:, j] = nearest_turn(q[:, j], q_ref[j], rng[j, 0], rng[j, 1])
+            fixed = [j for j, f in ((3, config.j4f), (5, config.j6f)) if f is not None]
+            for j in sorted({3, 5} - set(fixed)):
+                q[:, j] = nearest_turn(q[:, j], q_ref[j], rng[j, 0], rng[j, 1])
+        else:
+            q = self._turns(q, q_ref, path, config)
+        ok = ~np.isnan(q).any(axis=1)
+        return q, ok
+
+
+class ScaraSolver(Solver):
+    """Closed form for a SCARA: J1, J2, J4 about vertical axes, J3 prismatic along Z."""
+
+    def __init__(self, robot):
+        super().__init__(robot)
+        origins, axes = zero_config_axes(robot)
+        if robot.n != 4 or not robot.prismatic[2] or not all(abs(abs(a[2]) - 1) < 1e-9 for a in axes):
+            raise SpelError(3005, f"robot {robot.name}: not a SCARA; use ik = \"numeric\"")
+        T0 = robot.fk(np.zeros(4))
+        self.c1 = origins[0][:2]
+        self.a1 = float(np.linalg.norm(origins[1][:2] - origins[0][:2]))
+        self.a2 = float(np.linalg.norm(T0[:2, 3] - origins[1][:2]))
+        self.z0 = float(T0[2, 3])
+        self.u0 = float(np.degrees(np.arctan2(T0[1, 0], T0[0, 0])))
+        self.signs = np.sign([a[2] for a in axes])
+
+    def config_of(self, q) -> Config:
+        return Config(hand="L" if q[1] * self.signs[1] > 0 else "R")
+
+    def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
+        T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
+        q_ref = np.asarray(q_ref, dtype=np.float64)
+        cfg = (config or Config()).merged(self.config_of(q_ref))
+        x, y = T[:, 0, 3] - self.c1[0], T[:, 1, 3] - self.c1[1]
+        c2 = (x * x + y * y - self.a1 ** 2 - self.a2 ** 2) / (2 * self.a1 * self.a2)
+        reach = np.abs(c2) <= 1.0 + 1e-12
+        q2 = np.arccos(np.clip(c2, -1, 1)) * (1.0 if cfg.hand == "L" else -1.0)
+        q1 = np.arctan2(y, x) - np.arctan2(self.a2 * np.sin(q2), self.a1 + self.a2 * np.cos(q2))
+        u = np.degrees(np.arctan2(T[:, 1, 0], T[:, 0, 0]))
+        q1d, q2d = np.degrees(q1), np.degrees(q2)
+        q4 = u - self.u0 - q1d - q2d
+        s = self.signs
+        q = np.stack([q1d * s[0], q2d * s[1], (T[:, 2, 3] - self.z0) * s[2], q4 * s[3]], axis=1)
+        q[~reach] = np.nan
+        # a SCARA tool has no tilt: V and W must be 0
+        tilted = np.abs(T[:, 2, 2] - 1.0) > 1e-9
+        q[tilted] = np.nan
+        q = self._turns(q, q_ref, path, config)
+        # J3 is prismatic: range check
+        j3 = q[:, 2]
+        q[(j3 < self.robot.range[2, 0] - 1e-9) | (j3 > self.robot.range[2, 1] + 1e-9)] = np.nan
+        return q, ~np.isnan(q).any(axis=1)
+
+
+class NumericSolver(Solver):
+    """Damped least squares on Pinocchio's frame Jacobian, warm-started from the reference (any URDF)."""
+
+    ITERATIONS = 200
+    TOL = 1e-10  # metres / radians
+    DAMPING = 1e-6
+
+    def config_of(self, q) -> Config:
+        return Config()
+
+    def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
+        import pinocchio as pin
+
+        from . import units
+
+        r = self.robot
+        model = r.pin_model
+        data = model.createData()
+        fid = model.getFrameId(r.tip_frame)
+        T = units.pose_to_si(np.asarray(T, dtype=np.float64).reshape(-1, 4, 4))
+        lo, hi = units.joints_to_si(r.range[:, 0], r.prismatic), units.joints_to_si(r.range[:, 1], r.prismatic)
+        q = units.joints_to_si(q_ref, r.prismatic).copy()
+        out = np.full((len(T), r.n), np.nan)
+        for k, Tk in enumerate(T):
+            target = pin.SE3(Tk[:3, :3].copy(), Tk[:3, 3].copy())
+            for _ in range(self.ITERATIONS):
+                pin.framesForwardKinematics(model, data, q)
+                err = pin.log6(data.oMf[fid].actInv(target)).vector
+                if np.linalg.norm(err) < self.TOL:
+                    break
+                J = pin.computeFrameJacobian(model, data, q, fid, pin.ReferenceFrame.LOCAL)
+                dq = J.T @ np.linalg.solve(J @ J.T + self.DAMPING * np.eye(6), err)
+                q = np.clip(q + dq, lo, hi)
+            else:
+                break  # no convergence: this sample and the rest stay NaN
+            out[k] = units.joints_from_si(q, r.prismatic)
+        return out, ~np.isnan(out).any(axis=1)
+
+
+def _rot2(th):
+    c, s = np.cos(th), np.sin(th)
+    return np.array([[c, -s], [s, c]])
+
+
+def zero_config_axes(robot):
+    """World positions (mm) and unit axes of every joint at zero joints (product of exponentials)."""
+    T = np.eye(4)
+    origins, axes = [], []
+    for M, axis in zip(robot.chain.placements, robot.chain.axes):
+        T = T @ M
+        origins.append(T[:3, 3] * 1000.0)
+        axes.append(T[:3, :3] @ axis)
+    return origins, np.array(axes)
+
+
+def make_solver(robot) -> Solver:
+    kinds = {"spherical_wrist": SphericalWristSolver, "scara": ScaraSolver, "numeric": NumericSolver}
+    try:
+        return kinds[robot.ik_kind](robot)
+    except KeyError:
+        raise SpelError(3005, f"unknown ik {robot.ik_kind!r} for robot {robot.name}") from None
+
+
+__all__ = ["Config", "Solver", "SphericalWristSolver", "ScaraSolver", "NumericSolver", "make_solver",
+           "nearest_turn", "unwrap_path", "inv_pose", "replace"]

@@ -1,0 +1,213 @@
+"""Robot models: a URDF read by Pinocchio plus a TOML of controller data, in SPEL+ units.
+
+A model knows its joints (kind, range, max speed and acceleration), forward kinematics of Tool 0 (the flange of a
+6-axis arm, the J4 quill of a SCARA) and its inverse kinematics solver. Joint values are in SPEL+ units
+(deg; mm for prismatic joints) and poses are 4x4 matrices in mm in robot (base) coordinates.
+
+Forward kinematics is computed two ways: :meth:`RobotModel.fk_pinocchio` (Pinocchio, the reference) and
+:meth:`RobotModel.fk` (a numpy product of the same joint placements over many samples at once, used on hot
+paths); the tests hold them equal.
+"""
+from __future__ import annotations
+
+import importlib.metadata
+import importlib.resources
+import tomllib
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SpelError
+from . import units
+from .frames import rot_from_axis_angle
+
+ROBOT_IDS = ("cx4", "gx8", "ur5")
+
+
+@dataclass
+class JointChain:
+    """A serial chain extracted from Pinocchio: per joint the placement in its parent (SI) and its unit axis."""
+
+    placements: list  # 4x4, metres, joint frame in parent joint frame
+    axes: np.ndarray  # (n, 3) unit axes in the joint frame
+    prismatic: np.ndarray  # (n,) bool
+    tip: np.ndarray  # 4x4, metres, tip frame in the last joint frame
+
+
+@dataclass
+class RobotModel:
+    """One robot: controller data from TOML and kinematics from URDF (see module docstring for units)."""
+
+    id: str
+    name: str
+    kind: str  # "6axis" | "scara" | "generic"
+    urdf_path: Path
+    tip_frame: str
+    ik_kind: str
+    home: np.ndarray
+    range: np.ndarray  # (n, 2) SPEL units
+    vmax: np.ndarray  # (n,) SPEL units / s
+    amax: np.ndarray  # (n,) SPEL units / s^2
+    pulses_per_unit: np.ndarray
+    pin_model: object = field(repr=False)
+    chain: JointChain = field(repr=False)
+
+    @property
+    def n(self) -> int:
+        return len(self.home)
+
+    @property
+    def prismatic(self) -> np.ndarray:
+        return self.chain.prismatic
+
+    # -- forward kinematics ------------------------------------------------------------------------------
+    def fk(self, q) -> np.ndarray:
+        """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units (vectorised numpy)."""
+        q = np.asarray(q, dtype=np.float64)
+        q_si = units.joints_to_si(q, self.prismatic)
+        shape = q.shape[:-1]
+        T = np.broadcast_to(np.eye(4), shape + (4, 4)).copy()
+        for i, M in enumerate(self.chain.placements):
+            J = np.broadcast_to(np.eye(4), shape + (4, 4)).copy()
+            if self.prismatic[i]:
+                J[..., :3, 3] = self.chain.axes[i] * q_si[..., i, None]
+            else:
+                J[..., :3, :3] = rot_from_axis_angle(self.chain.axes[i], q_si[..., i])
+            T = T @ M @ J
+        return units.pose_from_si(T @ self.chain.tip)
+
+    def fk_pinocchio(self, q) -> np.ndarray:
+        """Tool 0 pose (4, 4) in mm for one joint vector in SPEL units, computed by Pinocchio."""
+        import pinocchio as pin
+
+        data = self.pin_model.createData()
+        q_si = units.joints_to_si(q, self.prismatic)
+        pin.framesForwardKinematics(self.pin_model, data, q_si)
+        fid = self.pin_model.getFrameId(self.tip_frame)
+        return units.pose_from_si(data.oMf[fid].homogeneous)
+
+    # -- limits ------------------------------------------------------------------------------------------
+    def out_of_range(self, q, tol: float = 1e-7) -> np.ndarray:
+        """Boolean mask (..., n) of joints outside their range."""
+        q = np.asarray(q)
+        return (q < self.range[:, 0] - tol) | (q > self.range[:, 1] + tol)
+
+    @cached_property
+    def solver(self):
+        from .ik import make_solver
+
+        return make_solver(self)
+
+
+def _resolve_urdf(spec: str, base: Path) -> Path:
+    if spec.startswith("example-robot-data:"):
+        rel = spec.split(":", 1)[1]
+        try:
+            dist = importlib.metadata.distribution("example-robot-data")
+        except importlib.metadata.PackageNotFoundError as exc:  # pragma: no cover - install problem
+            raise SpelError(3005, "example-robot-data is not installed (needed for this robot)") from exc
+        for prefix in ("cmeel.prefix/share/example-robot-data/robots", "share/example-robot-data/robots"):
+            path = Path(str(dist.locate_file(f"{prefix}/{rel}")))
+            if path.exists():
+                return path
+        raise SpelError(3005, f"example-robot-data has no {rel}")
+    return (base / spec).resolve()
+
+
+def _extract_chain(model, tip_frame: str) -> JointChain:
+    """Joint placements and axes of a serial chain, read from Pinocchio at q = 0."""
+    import pinocchio as pin
+
+    data = model.createData()
+    q0 = pin.neutral(model)
+    pin.forwardKinematics(model, data, q0)
+    placements, axes, prismatic = [], [], []
+    for j in range(1, model.njoints):
+        placements.append(model.jointPlacements[j].homogeneous.copy())
+        S = np.asarray(data.joints[j].S).reshape(6, -1)  # motion subspace: linear then angular
+        lin, ang = S[:3, 0], S[3:, 0]
+        if np.linalg.norm(ang) > 1e-9:
+            axes.append(ang / np.linalg.norm(ang))
+            prismatic.append(False)
+        else:
+            axes.append(lin / np.linalg.norm(lin))
+            prismatic.append(True)
+    fid = model.getFrameId(tip_frame)
+    if fid >= model.nframes:
+        raise SpelError(3005, f"URDF has no frame {tip_frame!r}")
+    frame = model.frames[fid]
+    parent = frame.parentJoint if hasattr(frame, "parentJoint") else frame.parent
+    if parent != model.njoints - 1:
+        raise SpelError(3005, f"frame {tip_frame!r} is not on the last joint of a serial chain")
+    return JointChain(placements, np.array(axes), np.array(prismatic), frame.placement.homogeneous.copy())
+
+
+def _robots_dir() -> Path:
+    return Path(str(importlib.resources.files("spel.robots")))
+
+
+_CACHE: dict[str, RobotModel] = {}
+
+
+def load_robot(spec: str = "cx4") -> RobotModel:
+    """Load a robot by id (``cx4``, ``gx8``, ``ur5``), by TOML path, or from any URDF path.
+
+    A bare URDF gets generic controller data: the URDF's joint limits and velocities, and an assumed
+    acceleration of 5x the velocity per second; its tip is the last frame of the chain.
+    """
+    if spec in _CACHE:
+        return _CACHE[spec]
+    import pinocchio as pin
+
+    path = Path(spec)
+    if spec in ROBOT_IDS:
+        toml_path = _robots_dir() / f"{spec}.toml"
+    elif path.suffix.lower() == ".toml":
+        toml_path = path
+    elif path.suffix.lower() == ".urdf":
+        toml_path = None
+    else:
+        raise SpelError(2201, f"unknown robot {spec!r} (use cx4, gx8, ur5, a .toml or a .urdf)")
+    if toml_path is not None:
+        try:
+            data = tomllib.loads(toml_path.read_text(encoding="utf-8"))
+        except (OSError, tomllib.TOMLDecodeError) as exc:
+            raise SpelError(3005, f"cannot read robot file {toml_path}: {exc}") from exc
+        urdf = _resolve_urdf(data["urdf"], toml_path.parent)
+    else:
+        data, urdf = {}, path.resolve()
+    try:
+        model = pin.buildModelFromUrdf(str(urdf))
+    except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
+        raise SpelError(3005, f"cannot load URDF {urdf}: {exc}") from exc
+    tip = data.get("tip_frame") or model.frames[model.nframes - 1].name
+    chain = _extract_chain(model, tip)
+    n = model.nq
+    if "range" in data:
+        rng = np.array(data["range"], dtype=np.float64)
+    else:
+        rng = np.stack([units.joints_from_si(model.lowerPositionLimit, chain.prismatic),
+                        units.joints_from_si(model.upperPositionLimit, chain.prismatic)], axis=1)
+    vmax = np.array(data.get("vmax") or units.joints_from_si(model.velocityLimit, chain.prismatic), dtype=float)
+    amax = np.array(data.get("amax") or vmax * 5.0, dtype=float)
+    robot = RobotModel(
+        id=spec,
+        name=data.get("name", model.name),
+        kind=data.get("kind", "generic"),
+        urdf_path=urdf,
+        tip_frame=tip,
+        ik_kind=data.get("ik", "numeric"),
+        home=np.array(data.get("home", [0.0] * n), dtype=float),
+        range=rng,
+        vmax=vmax,
+        amax=amax,
+        pulses_per_unit=np.array(data.get("pulses_per_unit", [1.0] * n), dtype=float),
+        pin_model=model,
+        chain=chain,
+    )
+    if not (len(robot.home) == len(robot.range) == len(robot.vmax) == len(robot.amax) == n):
+        raise SpelError(3005, f"robot {spec}: joint data has the wrong length for {n} joints")
+    _CACHE[spec] = robot
+    return robot
