@@ -54,7 +54,8 @@ class Config:
 
 
 def nearest_turn(angle, ref, lo, hi):
-    """Values ``angle + k*360`` (deg) nearest to ``ref`` inside [lo, hi]; NaN where no turn fits."""
+    """Values ``angle + k*360`` (deg) nearest to ``ref`` inside [lo, hi]; where no turn fits, the turn nearest to
+    ``ref`` (out of range, for the caller's range check to report)."""
     angle = np.asarray(angle, dtype=np.float64)
     k = np.round((ref - angle) / 360.0)
     best = angle + 360.0 * k
@@ -63,7 +64,7 @@ def nearest_turn(angle, ref, lo, hi):
         bad = (best < lo - 1e-9) | (best > hi + 1e-9)
         ok = (cand >= lo - 1e-9) & (cand <= hi + 1e-9)
         best = np.where(bad & ok, cand, best)
-    return np.where((best < lo - 1e-9) | (best > hi + 1e-9), np.nan, best)
+    return best
 
 
 def unwrap_path(values, start):
@@ -84,17 +85,21 @@ def j6flag_of(q6):
 
 
 def turn_with_flag(angle, flag, flag_of, lo, hi):
-    """The value ``angle + k*360`` (deg) inside [lo, hi] whose flag (``flag_of``) is ``flag``; NaN if none."""
+    """The value ``angle + k*360`` (deg) whose flag (``flag_of``) is ``flag``, inside [lo, hi] if one is; NaN if
+    no turn has that flag."""
     base = (float(angle) + 180.0) % 360.0 - 180.0
-    for k in range(-4, 5):
-        cand = base + 360.0 * k
-        if lo - 1e-9 <= cand <= hi + 1e-9 and int(flag_of(cand)) == flag:
-            return cand
-    return np.nan
+    cands = [base + 360.0 * k for k in (0, 1, -1, 2, -2, 3, -3, 4, -4) if int(flag_of(base + 360.0 * k)) == flag]
+    inside = [c for c in cands if lo - 1e-9 <= c <= hi + 1e-9]
+    return (inside or cands or [np.nan])[0]
 
 
 class Solver:
-    """Interface: ``solve(T, q_ref, config, path)`` -> (q (N, n), ok (N,)); ``config_of(q)`` -> Config."""
+    """Interface: ``solve(T, q_ref, config, path)`` -> (q (N, n), ok (N,)); ``config_of(q)`` -> Config.
+
+    ``ok`` is False where the pose has no solution on the requested branch (q is NaN there). Joint ranges are
+    not checked here (a solution may lie outside them): callers check with ``RobotModel.out_of_range`` so that
+    "unreachable" and "outside the joint range" stay two different errors.
+    """
 
     def __init__(self, robot):
         self.robot = robot
@@ -110,8 +115,6 @@ class Solver:
                 continue
             if path:
                 q[:, j] = unwrap_path(q[:, j], q_ref[j])
-                out = (q[:, j] < r.range[j, 0] - 1e-9) | (q[:, j] > r.range[j, 1] + 1e-9)
-                q[out, j] = np.nan
             else:
                 q[:, j] = nearest_turn(q[:, j], q_ref[j], r.range[j, 0], r.range[j, 1])
         return q
@@ -283,9 +286,6 @@ class ScaraSolver(Solver):
         tilted = np.abs(T[:, 2, 2] - 1.0) > 1e-9
         q[tilted] = np.nan
         q = self._turns(q, q_ref, path, config)
-        # J3 is prismatic: range check
-        j3 = q[:, 2]
-        q[(j3 < self.robot.range[2, 0] - 1e-9) | (j3 > self.robot.range[2, 1] + 1e-9)] = np.nan
         return q, ~np.isnan(q).any(axis=1)
 
 

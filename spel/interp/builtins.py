@@ -1,0 +1,609 @@
+"""Built-in functions and named constants of SPEL+.
+
+``FUNCTIONS`` maps a lower-case name to ``f(interp, arg_exprs, frame, node) -> value``. Most functions take
+evaluated values (the :func:`values_fn` wrapper); a few need their argument expressions (``PDef``, ``UBound``).
+Angles are in degrees unless a function's name says radians (``DegToRad``/``RadToDeg`` convert).
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import replace
+
+from ..errors import SpelRuntimeError
+from ..kinematics.frames import xyzuvw_from_pose
+from ..points import AXES, Point
+from ..syntax import ast as A
+from . import values as V
+
+FUNCTIONS: dict[str, object] = {}
+
+#: Names that stand for values: On/Off, True/False, High/Low and the other keywords of the reference.
+CONSTANTS = {
+    "on": 1, "off": 0, "true": True, "false": False, "high": 1, "low": 0, "all": -1,
+    "lefty": 2, "righty": 1, "above": 1, "below": 2, "flip": 2, "noflip": 1,
+    "normal": 0, "nopause": 1, "noemgabort": 2, "crlf": "\r\n", "cr": "\r", "lf": "\n",
+    "none": 0, "tcp": 0, "udp": 1, "client": 0, "server": 1,
+}
+
+
+def values_fn(*names, n: tuple[int, int] | None = None):
+    """Register ``f(interp, *values)`` under ``names``, checking the argument count ``n = (min, max)``."""
+
+    def deco(f):
+        def entry(interp, args, frame, node):
+            if n is not None and not (n[0] <= len(args) <= n[1]):
+                raise SpelRuntimeError(2264, f"{node_name(node)} takes {n[0]}"
+                                             f"{'' if n[0] == n[1] else f' to {n[1]}'} arguments, got {len(args)}")
+            return f(interp, *[interp.eval(a, frame) for a in args])
+
+        for name in names:
+            FUNCTIONS[name] = entry
+        return f
+
+    return deco
+
+
+def raw_fn(*names):
+    def deco(f):
+        for name in names:
+            FUNCTIONS[name] = f
+        return f
+
+    return deco
+
+
+def node_name(node) -> str:
+    return getattr(node, "name", "function")
+
+
+def num(v, what="argument"):
+    return V.number(v, what)
+
+
+# ---- math ----------------------------------------------------------------------------------------------------
+def _real_or_double(x, like):
+    return V.to_real(x) if isinstance(like, V.Real) else float(x)
+
+
+@values_fn("sin", n=(1, 1))
+def _sin(interp, x):
+    return math.sin(num(x))
+
+
+@values_fn("cos", n=(1, 1))
+def _cos(interp, x):
+    return math.cos(num(x))
+
+
+@values_fn("tan", n=(1, 1))
+def _tan(interp, x):
+    x = num(x)
+    if abs(math.cos(x)) < 1e-15:
+        raise SpelRuntimeError(2246)
+    return math.tan(x)
+
+
+@values_fn("atan", n=(1, 1))
+def _atan(interp, x):
+    return math.atan(num(x))
+
+
+@values_fn("atan2", n=(2, 2))
+def _atan2(interp, y, x):
+    return math.atan2(num(y), num(x))
+
+
+@values_fn("asin", n=(1, 1))
+def _asin(interp, x):
+    x = num(x)
+    if abs(x) > 1:
+        raise SpelRuntimeError(2274)
+    return math.asin(x)
+
+
+@values_fn("acos", n=(1, 1))
+def _acos(interp, x):
+    x = num(x)
+    if abs(x) > 1:
+        raise SpelRuntimeError(2275)
+    return math.acos(x)
+
+
+@values_fn("sqr", n=(1, 1))
+def _sqr(interp, x):
+    x = num(x)
+    if x < 0:
+        raise SpelRuntimeError(2276)
+    return math.sqrt(x)
+
+
+@values_fn("abs", n=(1, 1))
+def _abs(interp, x):
+    return abs(num(x))
+
+
+@values_fn("int", n=(1, 1))
+def _int(interp, x):
+    return int(math.floor(num(x)))
+
+
+@values_fn("fix", n=(1, 1))
+def _fix(interp, x):
+    return int(num(x))
+
+
+@values_fn("sgn", n=(1, 1))
+def _sgn(interp, x):
+    x = num(x)
+    return (x > 0) - (x < 0)
+
+
+@values_fn("exp", n=(1, 1))
+def _exp(interp, x):
+    try:
+        return math.exp(num(x))
+    except OverflowError:
+        raise SpelRuntimeError(2243) from None
+
+
+@values_fn("ln", "log", n=(1, 1))
+def _ln(interp, x):
+    x = num(x)
+    if x <= 0:
+        raise SpelRuntimeError(2264, "Ln of a number <= 0")
+    return math.log(x)
+
+
+@values_fn("degtorad", n=(1, 1))
+def _d2r(interp, x):
+    return math.radians(num(x))
+
+
+@values_fn("radtodeg", n=(1, 1))
+def _r2d(interp, x):
+    return math.degrees(num(x))
+
+
+@values_fn("lshift", n=(2, 2))
+def _lshift(interp, x, b):
+    return (int(num(x)) << int(num(b))) & 0xFFFFFFFF
+
+
+@values_fn("rshift", n=(2, 2))
+def _rshift(interp, x, b):
+    return (int(num(x)) & 0xFFFFFFFF) >> int(num(b))
+
+
+@values_fn("maxval", "max", n=(2, 2))
+def _max(interp, a, b):
+    return max(num(a), num(b))
+
+
+@values_fn("minval", "min", n=(2, 2))
+def _min(interp, a, b):
+    return min(num(a), num(b))
+
+
+# ---- strings ---------------------------------------------------------------------------------------------------
+def _str(x):
+    if not isinstance(x, str):
+        raise SpelRuntimeError(2252, f"Type mismatch: a string is needed, got {V.type_name(x)}")
+    return x
+
+
+@values_fn("len", n=(1, 1))
+def _len(interp, s):
+    return len(_str(s))
+
+
+@values_fn("left$", n=(2, 2))
+def _left(interp, s, k):
+    return _str(s)[:max(int(num(k)), 0)]
+
+
+@values_fn("right$", n=(2, 2))
+def _right(interp, s, k):
+    k = max(int(num(k)), 0)
+    return _str(s)[len(s) - k:] if k else ""
+
+
+@values_fn("mid$", n=(2, 3))
+def _mid(interp, s, start, count=None):
+    start = int(num(start))
+    if start < 1:
+        raise SpelRuntimeError(2264, "Mid$ start must be 1 or more")
+    s = _str(s)
+    return s[start - 1:] if count is None else s[start - 1:start - 1 + max(int(num(count)), 0)]
+
+
+@values_fn("ucase$", n=(1, 1))
+def _ucase(interp, s):
+    return _str(s).upper()
+
+
+@values_fn("lcase$", n=(1, 1))
+def _lcase(interp, s):
+    return _str(s).lower()
+
+
+@values_fn("trim$", n=(1, 1))
+def _trim(interp, s):
+    return _str(s).strip(" ")
+
+
+@values_fn("ltrim$", n=(1, 1))
+def _ltrim(interp, s):
+    return _str(s).lstrip(" ")
+
+
+@values_fn("rtrim$", n=(1, 1))
+def _rtrim(interp, s):
+    return _str(s).rstrip(" ")
+
+
+@values_fn("space$", n=(1, 1))
+def _space(interp, k):
+    return " " * max(int(num(k)), 0)
+
+
+@values_fn("string$", n=(2, 2))
+def _string(interp, k, c):
+    ch = chr(int(num(c))) if not isinstance(c, str) else c[:1]
+    return ch * max(int(num(k)), 0)
+
+
+@values_fn("instr", n=(2, 3))
+def _instr(interp, a, b, c=None):
+    if c is None:
+        return _str(a).find(_str(b)) + 1
+    start = int(num(a))
+    return _str(b).find(_str(c), max(start - 1, 0)) + 1
+
+
+@values_fn("chr$", n=(1, 1))
+def _chr(interp, k):
+    k = int(num(k))
+    if not 0 <= k <= 255:
+        raise SpelRuntimeError(2264, f"Chr$({k}): code out of range 0-255")
+    return chr(k)
+
+
+@values_fn("asc", n=(1, 1))
+def _asc(interp, s):
+    s = _str(s)
+    if not s:
+        raise SpelRuntimeError(2264, "Asc of an empty string")
+    return ord(s[0])
+
+
+@values_fn("str$", n=(1, 1))
+def _strs(interp, x):
+    return V.format_number(num(x))
+
+
+@values_fn("val", n=(1, 1))
+def _val(interp, s):
+    s = _str(s).strip()
+    import re
+
+    m = re.match(r"^&H([0-9A-Fa-f]+)", s)
+    if m:
+        return int(m.group(1), 16)
+    m = re.match(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?", s)
+    if not m:
+        return 0
+    text = m.group(0)
+    return int(text) if re.fullmatch(r"[+-]?\d+", text) else float(text)
+
+
+@values_fn("hex$", n=(1, 1))
+def _hex(interp, x):
+    return format(int(num(x)) & 0xFFFFFFFF, "X")
+
+
+@values_fn("fmtstr$", n=(2, 2))
+def _fmtstr(interp, x, fmt):
+    fmt = _str(fmt)
+    if "." in fmt:
+        decimals = len(fmt.split(".")[1])
+        return f"{num(x):.{decimals}f}"
+    return f"{num(x):.0f}"
+
+
+# ---- time ------------------------------------------------------------------------------------------------------
+@values_fn("tmr", n=(0, 1))
+def _tmr(interp, k=0):
+    k = int(num(k))
+    start = interp.timers.get(k, 0) if hasattr(interp, "timers") else 0
+    return (interp.sched.tick - start) * interp.dt
+
+
+@values_fn("time$", n=(0, 0))
+def _time_s(interp):
+    secs = int(interp.sched.now)
+    return f"{secs // 3600 % 24:02d}:{secs // 60 % 60:02d}:{secs % 60:02d}"
+
+
+@values_fn("date$", n=(0, 0))
+def _date_s(interp):
+    return "2000/01/01"
+
+
+@values_fn("mytask", n=(0, 0))
+def _mytask(interp):
+    return interp.task.number
+
+
+@values_fn("tw", n=(0, 0))
+def _tw(interp):
+    return bool(interp.task.timed_out)
+
+
+# ---- errors ----------------------------------------------------------------------------------------------------
+def _err_state(interp, task=None):
+    return interp.errors.setdefault(interp.task.number if task is None else int(num(task)),
+                                    __import__("spel.interp.interpreter", fromlist=["TaskErrorState"]).TaskErrorState())
+
+
+@values_fn("err", n=(0, 1))
+def _err(interp, task=None):
+    return _err_state(interp, task).number
+
+
+@values_fn("erl", n=(0, 1))
+def _erl(interp, task=None):
+    return _err_state(interp, task).line
+
+
+@values_fn("ert", n=(0, 0))
+def _ert(interp):
+    return _err_state(interp).task
+
+
+@values_fn("era", n=(0, 1))
+def _era(interp, task=None):
+    return _err_state(interp, task).axis
+
+
+@values_fn("erf$", n=(0, 1))
+def _erf(interp, task=None):
+    return _err_state(interp, task).function
+
+
+@values_fn("errmsg$", n=(1, 2))
+def _errmsg(interp, number, lang=0):
+    from ..errors import ERRORS
+
+    n = int(num(number))
+    st = _err_state(interp)
+    if st.number == n and st.message:
+        return st.message
+    return ERRORS.get(n, ("", f"User error {n}" if 8000 <= n <= 8999 else f"Error {n}"))[1]
+
+
+# ---- points ----------------------------------------------------------------------------------------------------
+@values_fn("xy", n=(4, 6))
+def _xy(interp, *coords):
+    return Point.xy([num(c) for c in coords])
+
+
+@values_fn("ja", n=(1, 9))
+def _ja(interp, *joints):
+    n = interp.ctl.robot.n
+    vals = [float(num(j)) for j in joints]
+    if len(vals) != n:
+        raise SpelRuntimeError(2264, f"JA needs {n} joint values for this robot, got {len(vals)}")
+    q = __import__("numpy").array(vals)
+    T = interp.ctl.tcp_pose(q)
+    cfg = interp.ctl.robot.solver.config_of(q)
+    return Point(tuple(float(c) for c in xyzuvw_from_pose(T)), 0, cfg, tuple(vals))
+
+
+@values_fn("p", n=(1, 1))
+def _p(interp, k):
+    return interp.ctl.point(int(num(k)))
+
+
+@values_fn("here", n=(0, 0))
+def _here(interp):
+    return interp.ctl.here()
+
+
+FUNCTIONS["curpos"] = FUNCTIONS["realpos"] = FUNCTIONS["here"]
+
+
+def _axis_getter(axis):
+    def get(interp, p):
+        if not isinstance(p, Point):
+            raise SpelRuntimeError(2252, f"C{axis.upper()} needs a point, got {V.type_name(p)}")
+        return p.coord(axis)
+
+    return get
+
+
+for _a in AXES:
+    values_fn(f"c{_a}", n=(1, 1))(_axis_getter(_a))
+
+
+@values_fn("agl", n=(1, 1))
+def _agl(interp, j):
+    j = int(num(j))
+    if not 1 <= j <= interp.ctl.robot.n:
+        raise SpelRuntimeError(2265)
+    return float(interp.ctl.q[j - 1])
+
+
+@values_fn("pagl", n=(2, 2))
+def _pagl(interp, p, j):
+    j = int(num(j))
+    if not 1 <= j <= interp.ctl.robot.n:
+        raise SpelRuntimeError(2265)
+    if p.joints is not None:
+        return float(p.joints[j - 1])
+    from ..motion.ptp import target_joints
+    from ..motion.base import MotionRequest
+
+    req = MotionRequest("go", interp.ctl.robot, interp.ctl.q.copy(), [], interp.ctl.tool_pose, interp.ctl.speeds(),
+                        interp.dt)
+    return float(target_joints(req, interp.ctl.target_of(p))[j - 1])
+
+
+@raw_fn("pdef")
+def _pdef(interp, args, frame, node):
+    if len(args) != 1:
+        raise SpelRuntimeError(2264, "PDef takes one point")
+    a = args[0]
+    if isinstance(a, A.Name):
+        n = interp.point_number(a.name)
+    elif isinstance(a, A.Call) and a.key == "p":
+        n = int(num(interp.eval(a.args[0], frame)))
+    else:
+        n = int(num(interp.eval(a, frame)))
+    return n is not None and n in interp.ctl.points
+
+
+@raw_fn("ubound")
+def _ubound(interp, args, frame, node):
+    if not 1 <= len(args) <= 2:
+        raise SpelRuntimeError(2264, "UBound takes an array and an optional dimension")
+    var = interp.reference(args[0], frame)
+    if var is None or var.dims is None:
+        raise SpelRuntimeError(2241, "UBound needs an array")
+    dim = int(num(interp.eval(args[1], frame))) if len(args) > 1 else 1
+    if not 1 <= dim <= len(var.dims):
+        raise SpelRuntimeError(2241, f"UBound: the array has {len(var.dims)} dimensions")
+    return var.dims[dim - 1]
+
+
+@values_fn("tool", n=(0, 0))
+def _tool(interp):
+    return interp.ctl.tool
+
+
+@values_fn("ecp", n=(0, 0))
+def _ecp(interp):
+    return interp.ctl.ecp
+
+
+@values_fn("ecpdef", n=(1, 1))
+def _ecpdef(interp, k):
+    return int(num(k)) in interp.ctl.ecps
+
+
+@values_fn("tlset", n=(1, 1))
+def _tlset_fn(interp, k):
+    k = int(num(k))
+    if k not in interp.ctl.tools:
+        raise SpelRuntimeError(2230, f"Tool {k} is not defined")
+    return Point(tuple(float(c) for c in xyzuvw_from_pose(interp.ctl.tools[k])))
+
+
+@values_fn("ecpset", n=(1, 1))
+def _ecpset_fn(interp, k):
+    k = int(num(k))
+    if k not in interp.ctl.ecps:
+        raise SpelRuntimeError(2232, f"ECP {k} is not defined")
+    return Point(tuple(float(c) for c in xyzuvw_from_pose(interp.ctl.ecps[k])))
+
+
+@values_fn("motor", n=(0, 0))
+def _motor_fn(interp):
+    return 1 if interp.ctl.motor else 0
+
+
+@values_fn("power", n=(0, 0))
+def _power_fn(interp):
+    return 1 if interp.ctl.power_high else 0
+
+
+@values_fn("speed", n=(0, 1))
+def _speed_fn(interp, k=1):
+    p = interp.ctl.params
+    return {1: p.speed, 2: p.speed_depart, 3: p.speed_approach}.get(int(num(k)), p.speed)
+
+
+@values_fn("speeds", n=(0, 1))
+def _speeds_fn(interp, k=1):
+    return interp.ctl.params.speeds
+
+
+@values_fn("accel", n=(0, 1))
+def _accel_fn(interp, k=1):
+    p = interp.ctl.params
+    return p.decel if int(num(k)) == 2 else p.accel
+
+
+@values_fn("accels", n=(0, 1))
+def _accels_fn(interp, k=1):
+    p = interp.ctl.params
+    return p.decels if int(num(k)) == 2 else p.accels
+
+
+# ---- I/O -------------------------------------------------------------------------------------------------------
+def _bit(k, what="bit"):
+    k = int(num(k))
+    if k < 0 or k > 65535:
+        raise SpelRuntimeError(2263, f"{what} number {k} out of range")
+    return k
+
+
+@values_fn("sw", n=(1, 1))
+def _sw(interp, k):
+    return interp.ctl.inputs.get(_bit(k), 0)
+
+
+@values_fn("in", n=(1, 1))
+def _in(interp, port):
+    port = _bit(port, "port")
+    return sum(interp.ctl.inputs.get(port * 8 + i, 0) << i for i in range(8))
+
+
+@values_fn("inw", n=(1, 1))
+def _inw(interp, port):
+    port = _bit(port, "port")
+    return sum(interp.ctl.inputs.get(port * 16 + i, 0) << i for i in range(16))
+
+
+@values_fn("oport", n=(1, 1))
+def _oport(interp, k):
+    return interp.ctl.outputs.get(_bit(k), 0)
+
+
+@values_fn("out", n=(1, 1))
+def _out_fn(interp, port):
+    port = _bit(port, "port")
+    return sum(interp.ctl.outputs.get(port * 8 + i, 0) << i for i in range(8))
+
+
+@values_fn("memsw", n=(1, 1))
+def _memsw(interp, k):
+    return interp.ctl.memio.get(_bit(k), 0)
+
+
+@values_fn("memin", n=(1, 1))
+def _memin(interp, port):
+    port = _bit(port, "port")
+    return sum(interp.ctl.memio.get(port * 8 + i, 0) << i for i in range(8))
+
+
+# ---- setters: CX(P1) = 25, P(3) = ... ----------------------------------------------------------------------
+def assign_call(interp, target: A.Call, value, frame):
+    key = target.key
+    if key == "p" and len(target.args) == 1:
+        interp.ctl.set_point(int(num(interp.eval(target.args[0], frame))), interp._as_point(value, "P()"))
+        return
+    if len(key) == 2 and key[0] == "c" and key[1] in AXES and len(target.args) == 1:
+        arg = target.args[0]
+        if isinstance(arg, A.Name):
+            n = interp.point_number(arg.name)
+        elif isinstance(arg, A.Call) and arg.key == "p":
+            n = int(num(interp.eval(arg.args[0], frame)))
+        else:
+            n = None
+        if n is None:
+            raise SpelRuntimeError(2252, f"{target.name}() = needs a point variable")
+        p = interp.ctl.point(n)
+        interp.ctl.set_point(n, replace(p.with_coord(key[1], float(num(value))), config=p.config))
+        return
+    raise SpelRuntimeError(3004, f"{target.name} is not an array (cannot assign to it)")

@@ -1,0 +1,190 @@
+"""Tasks on one simulated clock, deterministic.
+
+Each SPEL+ task runs in its own Python thread, but only one runs at a time: a task gives the baton away only
+when it waits (for time, for a condition, for a motion to end), and the scheduler then wakes the task with the
+earliest wake-up tick, ties broken by task number. The same program therefore gives the same interleaving,
+output and trace on every run; nothing waits in wall time (unless ``realtime`` is set).
+
+Time is an integer tick count; one tick is ``dt`` seconds.
+"""
+from __future__ import annotations
+
+import math
+import threading
+import time
+from dataclasses import dataclass, field
+
+from ..errors import SpelRuntimeError
+from .control import TaskQuit
+
+NEVER = math.inf
+MAX_TASKS = 32
+TASK_STACK = 256 * 1024 * 1024  # bytes of (virtual) stack per task thread: deep SPEL+ recursion needs it
+
+
+@dataclass(eq=False)
+class Task:
+    number: int
+    name: str
+    wake: float = 0  # tick at which it may run again
+    cond: object = None  # callable -> bool while waiting on a condition
+    state: str = "ready"  # ready | waiting | halted | done
+    go: threading.Event = field(default_factory=threading.Event)
+    quit: bool = False
+    frames: list = field(default_factory=list)  # call stack (interpreter frames)
+    error: BaseException | None = None
+    timed_out: bool = False  # TW after a Wait cond, timeout
+
+
+class Scheduler:
+    def __init__(self, dt: float, max_ticks: float = NEVER, realtime: bool = False):
+        self.dt = dt
+        self.tick = 0
+        self.max_ticks = max_ticks
+        self.realtime = realtime
+        self.tasks: dict[int, Task] = {}
+        self.current: Task | None = None
+        self._wall0 = time.monotonic()
+        self.failure: BaseException | None = None  # an unhandled error in any task ends the program
+        self._threads: list[threading.Thread] = []
+        self._idle = threading.Event()  # set when no task can run any more
+
+    @property
+    def now(self) -> float:
+        return self.tick * self.dt
+
+    def main_task(self, name: str) -> Task:
+        t = Task(1, name, state="ready")
+        self.tasks[1] = t
+        self.current = t
+        return t
+
+    def spawn(self, number: int | None, name: str, body) -> Task:
+        """Start ``body(task)`` as a new task (Xqt); it first runs when the current task next waits."""
+        if number is None:
+            number = next((n for n in range(1, MAX_TASKS + 1) if n not in self.tasks or self.tasks[n].state == "done"),
+                          None)
+            if number is None:
+                raise SpelRuntimeError(2502, "Too many tasks")
+        number = int(number)
+        if not (1 <= number <= MAX_TASKS or 65 <= number <= 80):
+            raise SpelRuntimeError(2264, f"task number {number} out of range")
+        old = self.tasks.get(number)
+        if old is not None and old.state != "done":
+            raise SpelRuntimeError(2503, f"task {number} is already running")
+        task = Task(number, name, wake=self.tick)
+        self.tasks[number] = task
+
+        def run():
+            task.go.wait()
+            task.go.clear()
+            try:
+                if not task.quit:
+                    body(task)
+            except TaskQuit:
+                pass
+            except BaseException as exc:  # noqa: BLE001 - recorded, re-raised by the main task
+                if self.failure is None:
+                    self.failure = exc
+            finally:
+                task.state = "done"
+                self._pass_on(task, waiting=False)
+
+        old = threading.stack_size()
+        threading.stack_size(TASK_STACK)
+        try:
+            th = threading.Thread(target=run, name=f"spel-task-{number}", daemon=True)
+            th.start()
+        finally:
+            threading.stack_size(old)
+        self._threads.append(th)
+        return task
+
+    # -- waiting ------------------------------------------------------------------------------------------
+    def sleep(self, ticks: int):
+        self.sleep_until(self.tick + max(int(ticks), 0))
+
+    def sleep_until(self, tick: int):
+        me = self.current
+        me.wake, me.cond, me.state = tick, None, "waiting"
+        self._pass_on(me, waiting=True)
+
+    def wait_until(self, cond, timeout_ticks: float = NEVER) -> bool:
+        """Wait until ``cond()`` is true (True) or the timeout passes (False)."""
+        me = self.current
+        if cond():
+            return True
+        me.wake, me.cond, me.state = self.tick + timeout_ticks, cond, "waiting"
+        self._pass_on(me, waiting=True)
+        return not me.timed_out
+
+    def _candidate(self) -> Task | None:
+        best, best_key = None, None
+        for t in sorted(self.tasks.values(), key=lambda t: t.number):
+            if t.state == "ready":
+                key = (self.tick, t.number)
+            elif t.state == "waiting":
+                if t.cond is not None and t.cond():
+                    key = (self.tick, t.number)
+                else:
+                    key = (t.wake, t.number)
+            else:
+                continue
+            if best_key is None or key < best_key:
+                best, best_key = t, key
+        return best
+
+    def _pass_on(self, me: Task, waiting: bool):
+        """Give the baton to the next task; if ``waiting``, block until it comes back to ``me``."""
+        while True:
+            if self.failure is not None and waiting:
+                raise TaskQuit()
+            nxt = self._candidate()
+            target = NEVER if nxt is None else (
+                nxt.wake if nxt.state == "waiting" and not (nxt.cond is not None and nxt.cond()) else self.tick)
+            if target == NEVER:
+                if waiting:  # everyone (me included) is waiting forever
+                    me.state = "ready"
+                    raise SpelRuntimeError(2280, "all tasks wait for conditions that can never come true")
+                self._idle.set()
+                return
+            if target > self.tick:
+                if target > self.max_ticks:
+                    exc = SpelRuntimeError(2280, f"simulated time limit reached ({self.max_ticks * self.dt:g} s)")
+                    if nxt is me:
+                        me.state = "ready"
+                        raise exc
+                    self.failure = self.failure or exc
+                self._advance_clock(int(target))
+            nxt.timed_out = nxt.state == "waiting" and nxt.cond is not None and not nxt.cond()
+            nxt.state, nxt.cond = "ready", None
+            self.current = nxt
+            if nxt is me:
+                return
+            me.go.clear()
+            nxt.go.set()
+            if not waiting:
+                return
+            me.go.wait()
+            me.go.clear()
+            if me.quit:
+                raise TaskQuit()
+            return
+
+    def _advance_clock(self, tick: int):
+        if self.realtime:
+            wall = self._wall0 + tick * self.dt
+            delay = wall - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+        self.tick = tick
+
+    def finish_main(self, main: Task):
+        """The main task returned: the other tasks run on until each has ended or waits forever."""
+        main.state = "done"
+        if any(t.state != "done" for t in self.tasks.values()):
+            self._idle.clear()
+            self._pass_on(main, waiting=False)
+            self._idle.wait()
+        if self.failure is not None:
+            raise self.failure

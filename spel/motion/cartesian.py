@@ -1,0 +1,92 @@
+"""CP motion: Move (line), Arc (horizontal circle), Arc3 (3-D circle), each with a mobile tool (TCP) or an
+external control point (ECP).
+
+With a mobile tool the TCP runs on the path at SpeedS. With an ECP (the tool fixed in the cell at O_H_T and the
+held part, the current Tool, at O_H_K) the path is planned for K_H_T = (O_H_K)^-1 O_H_T, the ECP seen from the
+part: its position runs on the line (circle) through the taught contacts at SpeedS, its orientation by slerp,
+and the robot follows O_H_K = O_H_T (K_H_T)^-1. Every inverse is the closed form of ``inv_pose``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import MotionError
+from ..kinematics.frames import inv_pose, make_pose, rotation_angle_deg, slerp
+from .base import MotionRequest, Trajectory, finish, sample_times
+from .paths import CirclePath, LinePath
+from .profiles import Trapezoid
+
+#: Below this path length (mm) a CP motion has no translation.
+MIN_LENGTH = 1e-6
+#: Below this rotation (deg) a CP motion has no orientation change.
+MIN_ANGLE = 1e-6
+
+
+class _HorizontalArc:
+    """Arc: a circle through the XY projections of the three points; Z follows the fraction s linearly."""
+
+    def __init__(self, p0, pm, p1):
+        self.circle = CirclePath.through(np.r_[p0[:2], 0.0], np.r_[pm[:2], 0.0], np.r_[p1[:2], 0.0])
+        self.z0, self.z1 = p0[2], p1[2]
+
+    @property
+    def length(self) -> float:
+        return float(np.hypot(self.circle.length, self.z1 - self.z0))
+
+    def at(self, s):
+        p = self.circle.at(s)
+        p[:, 2] = self.z0 + np.asarray(s) * (self.z1 - self.z0)
+        return p
+
+
+def _controlled_frames(req: MotionRequest) -> list[np.ndarray]:
+    """Start, (mid,) end frames of the controlled point: TCP poses, or K_H_T (ECP in the part frame)."""
+    T0 = req.tcp_from_joints(req.q0)
+    frames = [T0] + [t.pose for t in req.targets]
+    if req.ecp is None:
+        return frames
+    return [inv_pose(T) @ req.ecp for T in frames]
+
+
+def plan_cartesian(req: MotionRequest) -> Trajectory:
+    frames = _controlled_frames(req)
+    pos = [F[:3, 3] for F in frames]
+    kind = req.command
+    if kind == "move":
+        path = LinePath(pos[0], pos[1])
+    elif kind == "arc" and req.ecp is None:
+        path = _HorizontalArc(*pos)
+    else:  # arc3, or arc with an ECP: the 3-D circle through the three contacts
+        path = CirclePath.through(*pos)
+    R0, R1 = frames[0][:3, :3], frames[-1][:3, :3]
+    length = path.length
+    angle = rotation_angle_deg(R0, R1)
+    sp = req.speeds
+    if req.rot:
+        if angle < MIN_ANGLE:
+            raise MotionError(4035, "ROT given but the orientation does not change")
+        prof = Trapezoid(angle, sp.speedr, sp.accelr, sp.decelr)
+        total = angle
+    else:
+        if length < MIN_LENGTH and angle >= MIN_ANGLE:
+            raise MotionError(4035, "Only the tool orientation changes: use ROT (SpeedR/AccelR)")
+        prof = Trapezoid(length, sp.speeds, sp.accels, sp.decels)
+        total = length
+    t = sample_times(prof.duration, req.dt)
+    s = prof.pos(t) / total if total > 0 else np.ones_like(t)
+    if len(s):
+        s[-1] = 1.0
+    p = path.at(s)
+    R = slerp(R0, R1, s)
+    F = make_pose(R, p)
+    if req.ecp is not None:
+        tcp = req.ecp @ inv_pose(F)  # O_H_K = O_H_T (K_H_T)^-1
+        if len(tcp):
+            tcp[-1] = req.targets[-1].pose
+    else:
+        tcp = F
+        if len(tcp):
+            tcp[-1] = req.targets[-1].pose
+    q, _ = req.robot.solver.solve(req.flange_from_tcp(tcp), req.q0, None, path=True)
+    return finish(q, req.q0, req.robot, req.dt, cp=True, duration=prof.duration, decel_start=prof.decel_start,
+                  length=length, path=p)

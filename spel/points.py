@@ -1,0 +1,228 @@
+"""SPEL+ points as data: coordinates, local number, configuration flags; point arithmetic; .pts files.
+
+A point's coordinates are X, Y, Z (mm), U, V, W (deg, R = Rz(U) Ry(V) Rx(W)) of the *current Tool* in local
+``local`` (0 = robot base). A point made by ``JA(...)`` holds joint values instead (``joints``); its Cartesian
+value depends on the robot and is computed by the controller.
+
+Point arithmetic (docs/semantics.md, "Points"): ``P + P`` and ``P - P`` add/subtract coordinates;
+``P + X(10)``-style offsets, ``:Z(5)`` absolutes, ``/R``-style flags and ``/n`` locals are collected in a
+:class:`PointEdit` and applied to the point.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from .errors import Span, SpelError
+from .kinematics.frames import make_pose, pose_from_xyzuvw, rot_from_uvw, xyzuvw_from_pose
+from .kinematics.ik import Config
+
+AXES = ("x", "y", "z", "u", "v", "w")
+TOOL_AXES = ("tlx", "tly", "tlz", "tlu", "tlv", "tlw")
+FLAG_WORDS = {"r": ("hand", "R"), "l": ("hand", "L"), "a": ("elbow", "A"), "b": ("elbow", "B"),
+              "f": ("wrist", "F"), "nf": ("wrist", "NF")}
+_FLAG_NUM = re.compile(r"^j([46])f(\d+)$", re.I)
+
+
+@dataclass(frozen=True)
+class Point:
+    coords: tuple = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # x y z u v w
+    local: int = 0
+    config: Config = field(default_factory=Config)
+    joints: tuple | None = None  # set for JA()/Pulse() points
+    label: str | None = None
+    extra: tuple = ()  # S, T extra axes
+
+    @staticmethod
+    def xy(values, local: int = 0) -> "Point":
+        vals = [float(v) for v in values]
+        if len(vals) not in (4, 6):
+            raise SpelError(2264, f"XY takes 4 or 6 coordinates, got {len(vals)}")
+        vals += [0.0] * (6 - len(vals))
+        return Point(tuple(vals), local)
+
+    @property
+    def pose(self) -> np.ndarray:
+        """4x4 pose (mm) in the point's local frame."""
+        return pose_from_xyzuvw(*self.coords)
+
+    def with_pose(self, T) -> "Point":
+        return replace(self, coords=tuple(float(c) for c in xyzuvw_from_pose(T)), joints=None)
+
+    def with_coord(self, axis: str, value: float) -> "Point":
+        c = list(self.coords)
+        c[AXES.index(axis)] = float(value)
+        return replace(self, coords=tuple(c), joints=None)
+
+    def coord(self, axis: str) -> float:
+        return self.coords[AXES.index(axis)]
+
+    def __add__(self, other):
+        if isinstance(other, Point):
+            return replace(self, coords=tuple(a + b for a, b in zip(self.coords, other.coords)), joints=None)
+        if isinstance(other, PointEdit):
+            return other.apply(self, 1.0)
+        return NotImplemented
+
+    def __sub__(self, other):
+        if isinstance(other, Point):
+            return replace(self, coords=tuple(a - b for a, b in zip(self.coords, other.coords)), joints=None)
+        if isinstance(other, PointEdit):
+            return other.apply(self, -1.0)
+        return NotImplemented
+
+    def format_xy(self, six: bool = True) -> str:
+        """``XY(200.000, 0.000, -20.000, 0.000) /R /0`` as PList prints it."""
+        vals = self.coords if six else self.coords[:4]
+        flags = self.config.flags_text()
+        text = "XY(" + ", ".join(f"{v:.3f}" for v in vals) + ")"
+        return f"{text} {flags + ' ' if flags else ''}/{self.local}"
+
+
+@dataclass(frozen=True)
+class PointEdit:
+    """Pending edits of a point: relative offsets (base/local axes or Tool axes), absolute values, flags, local."""
+
+    rel: tuple = ()  # ((axis, value), ...) axis in AXES or TOOL_AXES
+    absolute: tuple = ()  # ((axis, value), ...)
+    config: Config = field(default_factory=Config)
+    local: int | None = None
+
+    def __add__(self, other):
+        if isinstance(other, PointEdit):
+            return self.merged(other, 1.0)
+        return NotImplemented
+
+    def __sub__(self, other):
+        if isinstance(other, PointEdit):
+            return self.merged(other, -1.0)
+        return NotImplemented
+
+    def __neg__(self):
+        return replace(self, rel=tuple((a, -v) for a, v in self.rel))
+
+    def merged(self, other: "PointEdit", sign: float) -> "PointEdit":
+        return PointEdit(self.rel + tuple((a, sign * v) for a, v in other.rel), self.absolute + other.absolute,
+                         other.config.merged(self.config), other.local if other.local is not None else self.local)
+
+    def apply(self, p: Point, sign: float) -> Point:
+        coords = list(p.coords)
+        tool = [0.0] * 6
+        for axis, value in self.rel:
+            if axis in AXES:
+                coords[AXES.index(axis)] += sign * value
+            else:
+                tool[TOOL_AXES.index(axis)] += sign * value
+        out = replace(p, coords=tuple(coords), joints=None if self.rel else p.joints)
+        if any(tool):
+            T = out.pose @ make_pose(rot_from_uvw(*tool[3:]), tool[:3])
+            out = out.with_pose(T)
+        for axis, value in self.absolute:
+            out = out.with_coord(axis, value)
+        if self.config != Config():
+            out = replace(out, config=self.config.merged(out.config))
+        if self.local is not None:
+            out = replace(out, local=self.local)
+        return out
+
+
+def flag_edit(word: str) -> PointEdit | None:
+    """The edit for a flag word after ``/`` (R, L, A, B, F, NF, J4F0, J6F1...), or None if it is not one."""
+    w = word.lower()
+    if w in FLAG_WORDS:
+        key, value = FLAG_WORDS[w]
+        return PointEdit(config=Config(**{key: value}))
+    m = _FLAG_NUM.match(w)
+    if m:
+        return PointEdit(config=Config(**{f"j{m.group(1)}f": int(m.group(2))}))
+    return None
+
+
+# ---- .pts files (RC+ 7 text format) ----------------------------------------------------------------------
+_HAND = {1: "R", 2: "L"}
+_ELBOW = {1: "A", 2: "B"}
+_WRIST = {1: "NF", 2: "F"}
+
+
+def read_pts(path: str | Path) -> dict[int, Point]:
+    """Points of an RC+ ``.pts`` file by number. Malformed content raises error 7003 with the line.
+
+    Blocks ``Point<k> { ... }`` hold ``key=value`` fields (nNumber, sLabel, rX..rW, nLocal, nHand, nElbow,
+    nWrist, nJ4Flag, nJ6Flag, nUndefined); the header lines before the first block are not needed.
+    """
+    path = Path(path)
+    from .syntax.preprocess import decode_source
+
+    try:
+        text = decode_source(path.read_bytes())
+    except OSError as exc:
+        raise SpelError(7003, f"cannot read point file {path}: {exc.strerror or exc}") from exc
+    return parse_pts(text, str(path))
+
+
+def parse_pts(text: str, file: str = "<pts>") -> dict[int, Point]:
+    points: dict[int, Point] = {}
+    cur: dict[str, str] | None = None
+    start = 0
+    for lineno, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line:
+            continue
+        if cur is None:
+            m = re.match(r"^Point\w*\s*\{$", line, re.I)
+            if m:
+                cur, start = {}, lineno
+            elif line.startswith("}") or line.startswith("{"):
+                raise SpelError(7003, "brace outside a Point block", Span(file, lineno, 1))
+            continue
+        if line == "}":
+            points.update([_point_from_fields(cur, Span(file, start, 1))])
+            cur = None
+            continue
+        m = re.match(r'^(\w+)\s*=\s*(".*"|[^\s]*)$', line)
+        if not m:
+            raise SpelError(7003, f"malformed point field {line!r}", Span(file, lineno, 1))
+        cur[m.group(1).lower()] = m.group(2)
+    if cur is not None:
+        raise SpelError(7003, "Point block without closing brace", Span(file, start, 1))
+    return points
+
+
+def _point_from_fields(f: dict[str, str], span: Span) -> tuple[int, Point]:
+    def num(key, default=0.0):
+        v = f.get(key)
+        if v is None or v == "":
+            return default
+        try:
+            return float(v)
+        except ValueError:
+            raise SpelError(7003, f"field {key} is not a number: {v!r}", span) from None
+
+    if "nnumber" not in f:
+        raise SpelError(7003, "Point block without nNumber", span)
+    n = int(num("nnumber"))
+    label = f.get("slabel", '""').strip('"') or None
+    coords = tuple(num(k) for k in ("rx", "ry", "rz", "ru", "rv", "rw"))
+    cfg = Config(_HAND.get(int(num("nhand"))), _ELBOW.get(int(num("nelbow"))), _WRIST.get(int(num("nwrist"))),
+                 int(num("nj4flag")) if "nj4flag" in f else None, int(num("nj6flag")) if "nj6flag" in f else None)
+    return n, Point(coords, int(num("nlocal")), cfg, None, label)
+
+
+def write_pts(points: dict[int, Point], njoints: int = 6) -> str:
+    """RC+ 7 style text for ``points`` (the header's checksum is a placeholder: its algorithm is not public)."""
+    inv_hand = {v: k for k, v in _HAND.items()}
+    inv_elbow = {v: k for k, v in _ELBOW.items()}
+    inv_wrist = {v: k for k, v in _WRIST.items()}
+    lines = ["ENVT0100,LM:0,DS:0,CS:0,MA:0,EI:", 'sVersion="2.0.0"', "nDisplayMode=0", f"nNumberOfJoints={njoints}",
+             f"nNumberOfPoints={len(points)}"]
+    for k, (n, p) in enumerate(sorted(points.items())):
+        c = p.config
+        lines += [f"Point{k} {{", f"\tnNumber={n}", f'\tsLabel="{p.label or ""}"', '\tsDescription=""',
+                  "\tnUndefined=0"]
+        lines += [f"\tr{a.upper()}={v!r}" for a, v in zip(AXES, p.coords)]
+        lines += [f"\tnLocal={p.local}", f"\tnHand={inv_hand.get(c.hand, 0)}", f"\tnElbow={inv_elbow.get(c.elbow, 0)}",
+                  f"\tnWrist={inv_wrist.get(c.wrist, 0)}", f"\tnJ4Flag={c.j4f or 0}", f"\tnJ6Flag={c.j6f or 0}", "}"]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,120 @@
+"""Parse SPEL+ source into :class:`ast.Module`: preprocess, Lark LALR with the AST built inline, fold blocks.
+
+Lark's errors are turned into :class:`SpelSyntaxError` here, at the boundary, with the original file and line
+and a caret excerpt.
+"""
+from __future__ import annotations
+
+import importlib.resources
+import threading
+from pathlib import Path
+
+from lark import Lark
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
+
+from ..errors import Span, SpelError, SpelSyntaxError
+from . import ast as A
+from .blocks import fold_module
+from .preprocess import Preprocessed, Preprocessor
+from .to_ast import ToAst
+
+_LOCK = threading.Lock()
+_PARSER: Lark | None = None
+_TRANSFORMER = ToAst()
+
+#: Friendly names for terminals in "expected ..." messages.
+_PRETTY = {"_NL": "end of line", "NAME": "a name", "CALL_NAME": "a name", "NUMBER": "a number",
+           "STRING": "a string", "LPAR": "'('", "RPAR": "')'", "COMMA": "','", "SEMICOLON": "';'",
+           "EQUAL": "'='", "COLON": "':'", "BANG": "'!'", "$END": "end of file"}
+
+
+def grammar_text() -> str:
+    return (importlib.resources.files("spel.grammar") / "spel.lark").read_text(encoding="utf-8")
+
+
+def _parser() -> Lark:
+    global _PARSER
+    if _PARSER is None:
+        _PARSER = Lark(grammar_text(), parser="lalr", lexer="contextual", maybe_placeholders=True,
+                       transformer=_TRANSFORMER, cache=False)
+    return _PARSER
+
+
+def _context(lines: list[str], line: int, col: int) -> str:
+    if not (0 < line <= len(lines)):
+        return ""
+    text = lines[line - 1].rstrip("\n")
+    return f"    {text}\n    {' ' * max(col - 1, 0)}^"
+
+
+def _syntax_error(exc: UnexpectedInput, pre: Preprocessed, file: str) -> SpelSyntaxError:
+    line = getattr(exc, "line", 0) or 0
+    col = getattr(exc, "column", 0) or 0
+    if isinstance(exc, UnexpectedEOF) or line <= 0:
+        line = len(pre.lines)
+        col = 1
+    ofile, oline = pre.origins[line - 1] if 0 < line <= len(pre.origins) else (file, line)
+    if isinstance(exc, UnexpectedCharacters):
+        ch = pre.lines[line - 1][col - 1:col] if 0 < line <= len(pre.lines) else "?"
+        msg = f"unexpected character {ch!r}"
+    elif isinstance(exc, UnexpectedToken):
+        tok = exc.token
+        if tok.type == "_NL" or tok.type == "$END":
+            msg = "unexpected end of line"
+        else:
+            msg = f"unexpected {tok.value!r}"
+        expected = sorted({_PRETTY.get(t, repr(t.lower()) if t.isupper() else t) for t in exc.expected
+                           if not t.startswith("__")})
+        if expected and len(expected) <= 8:
+            msg += "; expected " + ", ".join(expected)
+    else:
+        msg = "syntax error"
+    return SpelSyntaxError(msg, Span(ofile, oline, col), context=_context(pre.lines, line, col))
+
+
+def parse_preprocessed(pre: Preprocessed, file: str) -> A.Module:
+    with _LOCK:
+        _TRANSFORMER.file = file
+        _TRANSFORMER.origins = pre.origins
+        try:
+            stmts = _parser().parse(pre.text)
+        except UnexpectedInput as exc:
+            raise _syntax_error(exc, pre, file) from None
+        except VisitError as exc:  # a transformer method raised
+            if isinstance(exc.orig_exc, SpelError):
+                raise exc.orig_exc from None
+            raise
+        finally:
+            _TRANSFORMER.origins = None
+    return fold_module(file, stmts)
+
+
+def parse_text(text: str, file: str = "<input>", base: Path | None = None,
+               defines: dict[str, str] | None = None) -> A.Module:
+    """Parse SPEL+ source text (preprocessed relative to ``base`` for #include)."""
+    pre = Preprocessor(defines).run_text(text, file, base)
+    return parse_preprocessed(pre, file)
+
+
+def parse_file(path: str | Path, defines: dict[str, str] | None = None) -> A.Module:
+    path = Path(path)
+    pre = Preprocessor(defines).run_file(path)
+    return parse_preprocessed(pre, str(path))
+
+
+def parse_statements(text: str, file: str = "<command>") -> list[A.Stmt]:
+    """Parse loose statements (the command window, ``!stmt`` in the debugger): blocks are folded, no Function."""
+    pre = Preprocessor().run_text(text, file)
+    with _LOCK:
+        _TRANSFORMER.file = file
+        _TRANSFORMER.origins = pre.origins
+        try:
+            stmts = _parser().parse(pre.text)
+        except UnexpectedInput as exc:
+            raise _syntax_error(exc, pre, file) from None
+        finally:
+            _TRANSFORMER.origins = None
+    from .blocks import _Folder
+
+    body, _ = _Folder(stmts).body(set(), None)
+    return body

@@ -1,0 +1,225 @@
+"""The SPEL+ preprocessor: ``#include``, ``#define`` (with and without parameters), ``#undef``,
+``#ifdef``/``#ifndef``/``#else``/``#endif``; source decoding.
+
+Output keeps one line per input line (directives become blank lines) and a line map ``origins`` so that every
+error points into the original file. Macro names are case-insensitive, like the rest of SPEL+; macros are not
+expanded inside strings or comments.
+"""
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import Span, SpelSyntaxError
+
+MAX_INCLUDE_DEPTH = 16
+MAX_EXPANSION_DEPTH = 32
+
+_DIRECTIVE = re.compile(r"^\s*#\s*(\w+)\s*(.*?)\s*$")
+_TOKEN = re.compile(r'"[^"\n]*"?|\'.*$|(?!\d)\w+\$?|.', re.S)
+_DEFINE = re.compile(r"^((?!\d)\w+\$?)(\(([^)]*)\))?\s*(.*)$")
+
+
+def decode_source(data: bytes) -> str:
+    """Text of a source file in UTF-8 (BOM or not), GBK or cp1252; never fails (cp1252 replaces the rest)."""
+    for enc in ("utf-8-sig", "gbk"):
+        try:
+            return data.decode(enc)
+        except UnicodeDecodeError:
+            continue
+    return data.decode("cp1252", errors="replace")
+
+
+def read_source(path: Path, span: Span | None = None) -> str:
+    try:
+        return decode_source(Path(path).read_bytes())
+    except OSError as exc:
+        raise SpelSyntaxError(f"cannot read {path}: {exc.strerror or exc}", span, number=3005) from exc
+
+
+def find_file_nocase(base: Path, name: str) -> Path | None:
+    """``base/name`` as Windows would find it: exact first, else a case-insensitive match per path part."""
+    cand = base / name
+    if cand.exists():
+        return cand
+    cur = base
+    for part in Path(name.replace("\\", "/")).parts:
+        if part in ("..", "."):
+            cur = cur / part
+            continue
+        try:
+            match = next((p for p in os.listdir(cur) if p.lower() == part.lower()), None)
+        except OSError:
+            return None
+        if match is None:
+            return None
+        cur = cur / match
+    return cur
+
+
+@dataclass
+class Macro:
+    name: str
+    params: list[str] | None
+    body: str
+
+
+@dataclass
+class Preprocessed:
+    text: str
+    origins: list[tuple[str, int]]  # output line k (1-based) -> origins[k-1] = (file, line)
+    lines: list[str] = field(default_factory=list)  # expanded lines, for error excerpts
+    includes: list[str] = field(default_factory=list)
+
+
+class Preprocessor:
+    def __init__(self, defines: dict[str, str] | None = None):
+        self.macros: dict[str, Macro] = {}
+        for k, v in (defines or {}).items():
+            self.macros[k.lower()] = Macro(k, None, v)
+        self.out: list[str] = []
+        self.origins: list[tuple[str, int]] = []
+        self.includes: list[str] = []
+
+    def run_file(self, path: Path) -> Preprocessed:
+        path = Path(path)
+        self._file(path, read_source(path), [])
+        return self._result()
+
+    def run_text(self, text: str, file: str = "<input>", base: Path | None = None) -> Preprocessed:
+        self._text(text, file, base or Path.cwd(), [])
+        return self._result()
+
+    def _result(self) -> Preprocessed:
+        return Preprocessed("\n".join(self.out) + "\n", self.origins, self.out, self.includes)
+
+    def _file(self, path: Path, text: str, stack: list[str]):
+        self._text(text, str(path), path.parent, stack + [str(path.resolve())])
+
+    def _text(self, text: str, file: str, base: Path, stack: list[str]):
+        active: list[bool] = []  # one entry per open #if; a line is kept when all are True
+        for lineno, raw in enumerate(text.splitlines(), start=1):
+            span = Span(file, lineno, 1)
+            m = _DIRECTIVE.match(raw)
+            if m and raw.lstrip().startswith("#"):
+                word, rest = m.group(1).lower(), m.group(2)
+                on = all(active)
+                if word in ("ifdef", "ifndef"):
+                    name = rest.split()[0].lower() if rest.split() else ""
+                    active.append((name in self.macros) == (word == "ifdef"))
+                elif word == "else":
+                    if not active:
+                        raise SpelSyntaxError("#else without #ifdef", span, number=3000)
+                    active[-1] = not active[-1]
+                elif word == "endif":
+                    if not active:
+                        raise SpelSyntaxError("#endif without #ifdef", span, number=3000)
+                    active.pop()
+                elif not on:
+                    pass
+                elif word == "define":
+                    self._define(rest, span)
+                elif word == "undef":
+                    self.macros.pop(rest.split()[0].lower() if rest.split() else "", None)
+                elif word == "include":
+                    self._emit("", file, lineno)
+                    self._include(rest, base, span, stack)
+                    continue
+                else:
+                    raise SpelSyntaxError(f"unknown preprocessor directive #{m.group(1)}", span, number=3000)
+                self._emit("", file, lineno)
+                continue
+            self._emit(self._expand(raw, span) if all(active) and self.macros else (raw if all(active) else ""),
+                       file, lineno)
+        if active:
+            raise SpelSyntaxError("#ifdef without #endif", Span(file, lineno if text else 1, 1), number=3000)
+
+    def _emit(self, line: str, file: str, lineno: int):
+        self.out.append(line)
+        self.origins.append((file, lineno))
+
+    def _define(self, rest: str, span: Span):
+        m = _DEFINE.match(rest)
+        if not m:
+            raise SpelSyntaxError("#define needs a name", span, number=3000)
+        name, has_params, params, body = m.group(1), m.group(2), m.group(3), m.group(4)
+        body = re.sub(r"\s*'.*$", "", body)  # a comment after the value is not part of it
+        plist = [p.strip().lower() for p in params.split(",") if p.strip()] if has_params else None
+        self.macros[name.lower()] = Macro(name, plist, body)
+
+    def _include(self, rest: str, base: Path, span: Span, stack: list[str]):
+        m = re.match(r'^["<]([^">]+)[">]', rest)
+        if not m:
+            raise SpelSyntaxError('#include needs a file name in quotes', span, number=3000)
+        if len(stack) >= MAX_INCLUDE_DEPTH:
+            raise SpelSyntaxError(f"#include nested deeper than {MAX_INCLUDE_DEPTH}", span, number=3000)
+        path = find_file_nocase(base, m.group(1))
+        if path is None:
+            raise SpelSyntaxError(f"cannot find include file {m.group(1)!r}", span, number=3005)
+        if str(path.resolve()) in stack:
+            raise SpelSyntaxError(f"#include cycle: {m.group(1)} includes itself", span, number=3000)
+        self.includes.append(str(path))
+        self._file(path, read_source(path, span), stack)
+
+    def _expand(self, line: str, span: Span, depth: int = 0) -> str:
+        if depth > MAX_EXPANSION_DEPTH:
+            raise SpelSyntaxError("macro expansion too deep (recursive #define?)", span, number=3000)
+        out: list[str] = []
+        pos = 0
+        changed = False
+        while pos < len(line):
+            m = _TOKEN.match(line, pos)
+            tok = m.group(0)
+            pos = m.end()
+            macro = self.macros.get(tok.lower()) if (tok[0].isalpha() or tok[0] == "_") else None
+            if macro is None:
+                out.append(tok)
+                continue
+            if macro.params is None:
+                out.append(macro.body)
+                changed = True
+                continue
+            args, end = _macro_args(line, pos)
+            if args is None:
+                out.append(tok)
+                continue
+            if len(args) != len(macro.params):
+                raise SpelSyntaxError(f"macro {macro.name} takes {len(macro.params)} arguments, got {len(args)}",
+                                      span, number=3000)
+            table = dict(zip(macro.params, args))
+            body = _TOKEN.sub(lambda mm: table.get(mm.group(0).lower(), mm.group(0)), macro.body)
+            out.append(body)
+            pos = end
+            changed = True
+        text = "".join(out)
+        return self._expand(text, span, depth + 1) if changed else text
+
+
+def _macro_args(line: str, pos: int):
+    """Arguments of a macro call starting at ``line[pos:]`` (after the name): (list, end) or (None, pos)."""
+    i = pos
+    while i < len(line) and line[i] in " \t":
+        i += 1
+    if i >= len(line) or line[i] != "(":
+        return None, pos
+    depth, start, args = 0, i + 1, []
+    in_str = False
+    for j in range(i, len(line)):
+        ch = line[j]
+        if ch == '"':
+            in_str = not in_str
+        elif in_str:
+            continue
+        elif ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+            if depth == 0:
+                args.append(line[start:j].strip())
+                return ([a for a in args] if args != [""] else []), j + 1
+        elif ch == "," and depth == 1:
+            args.append(line[start:j].strip())
+            start = j + 1
+    return None, pos

@@ -1,0 +1,391 @@
+"""Lark tree -> AST (:mod:`spel.syntax.ast`), run inline by the LALR parser (``transformer=``).
+
+Inline transformers get no ``meta``, so spans come from tokens: every statement begins with a token (a keyword
+or a name), and an expression's span is its first token's. Lines are mapped back to the original file through
+the preprocessor's line map, held in :attr:`ToAst.origins` for the duration of one parse.
+"""
+from __future__ import annotations
+
+from lark import Token, Transformer
+
+from ..errors import Span
+from . import ast as A
+
+
+class ToAst(Transformer):
+    """One method per grammar rule or alias; see grammar/spel.lark."""
+
+    def __init__(self):
+        super().__init__(visit_tokens=False)
+        self.file = "<input>"
+        self.origins: list[tuple[str, int]] | None = None
+
+    # -- spans ----------------------------------------------------------------------------------------------
+    def _span_of_token(self, tok: Token) -> Span:
+        line = tok.line or 0
+        if self.origins and 0 < line <= len(self.origins):
+            file, oline = self.origins[line - 1]
+            return Span(file, oline, tok.column or 0)
+        return Span(self.file, line, tok.column or 0)
+
+    def _span(self, children) -> Span:
+        for c in children:
+            if isinstance(c, Token):
+                return self._span_of_token(c)
+            sp = getattr(c, "span", None)
+            if sp is not None:
+                return sp
+            if isinstance(c, list):
+                s = self._span(c)
+                if s is not A.NOSPAN:
+                    return s
+        return A.NOSPAN
+
+    # -- program structure ----------------------------------------------------------------------------------
+    def start(self, children):
+        out = []
+        for c in children:
+            out.extend(c)
+        return out
+
+    def label(self, c):
+        return A.Label(self._span(c), str(c[0]))
+
+    def label_line(self, c):
+        return [c[0]]
+
+    def stmt_line(self, c):
+        out = []
+        for item in c:
+            if isinstance(item, list):
+                out.extend(item)
+            elif item is not None:
+                out.append(item)
+        return out
+
+    def stmt_seq(self, c):
+        return [s for s in c if s is not None]
+
+    # -- functions and declarations ---------------------------------------------------------------------------
+    def function_stmt(self, c):
+        name = str(c[1])
+        params, typ = [], None
+        for item in c[2:]:
+            if isinstance(item, list):
+                params = item
+            elif isinstance(item, Token) and item.type != "AS":
+                typ = item.value.lower()
+        return A.FunctionStart(self._span(c), name, params, typ)
+
+    def params(self, c):
+        return [p for p in c if p is not None]
+
+    def param(self, c):
+        byref, name, is_array, typ = False, None, False, None
+        for item in c:
+            if item == "byref":
+                byref = True
+            elif item == "byval":
+                pass
+            elif isinstance(item, Token):
+                if item.type == "NAME" and name is None:
+                    name = str(item)
+                elif item.type == "CALL_NAME":
+                    name, is_array = str(item), True
+                elif item.type != "AS":
+                    typ = item.value.lower()
+        return A.Param(name, byref, is_array, typ)
+
+    def passing(self, c):
+        return c[0].value.lower()
+
+    def fend_stmt(self, c):
+        return A.Marker(self._span(c), "fend")
+
+    def _decl(self, c, scope):
+        preserve = any(isinstance(t, Token) and t.type == "PRESERVE" for t in c)
+        toks = [t for t in c if isinstance(t, Token) and t.type not in ("GLOBAL", "PRESERVE")]
+        typ = toks[0].value.lower()
+        return A.Decl(self._span(c), scope, preserve, typ, [v for v in c if isinstance(v, A.VarDecl)])
+
+    def global_decl(self, c):
+        return self._decl(c, "global")
+
+    def local_decl(self, c):
+        return self._decl(c, "local")
+
+    def var_decl(self, c):
+        return A.VarDecl(str(c[0]), list(c[1]) if len(c) > 1 and c[1] else [])
+
+    def const_stmt(self, c):
+        toks = [t for t in c if isinstance(t, Token)]
+        typ = toks[1].value.lower() if len(toks) > 2 else None
+        return A.Const(self._span(c), str(toks[-1]), typ, c[-1])
+
+    def declare_stmt(self, c):
+        strings = [t for t in c if isinstance(t, Token) and t.type == "STRING"]
+        params = next((p for p in c if isinstance(p, list)), [])
+        typ_tok = [t for t in c if isinstance(t, Token) and t.type not in ("DECLARE", "NAME", "STRING", "AS")]
+        return A.Declare(self._span(c), str(c[1]), strings[0][1:-1], strings[1][1:-1] if len(strings) > 1 else None,
+                         params, typ_tok[0].value.lower() if typ_tok else None)
+
+    def redim_stmt(self, c):
+        preserve = isinstance(c[1], Token) and c[1].type == "PRESERVE"
+        name_tok = c[2] if preserve else c[1]
+        return A.Redim(self._span(c), preserve, str(name_tok), list(c[-1]))
+
+    # -- control flow -----------------------------------------------------------------------------------------
+    def if_block(self, c):
+        return A.Marker(self._span(c), "if", c[1])
+
+    def inline_body(self, c):
+        return list(c)
+
+    def if_inline(self, c):
+        bodies = [x for x in c if isinstance(x, list)]
+        return A.If(self._span(c), [(c[1], bodies[0])], bodies[1] if len(bodies) > 1 else None)
+
+    def elseif_stmt(self, c):
+        return A.Marker(self._span(c), "elseif", c[1])
+
+    def else_stmt(self, c):
+        return A.Marker(self._span(c), "else")
+
+    def endif_stmt(self, c):
+        return A.Marker(self._span(c), "endif")
+
+    def for_stmt(self, c):
+        step = c[6] if len(c) > 6 else None
+        return A.Marker(self._span(c), "for", (str(c[1]), c[2], c[4], step))
+
+    def next_stmt(self, c):
+        return A.Marker(self._span(c), "next", str(c[1]) if len(c) > 1 else None)
+
+    def _cond(self, c):
+        return (c[1].value.lower(), c[2]) if len(c) > 2 else None
+
+    def do_stmt(self, c):
+        return A.Marker(self._span(c), "do", self._cond(c))
+
+    def loop_stmt(self, c):
+        return A.Marker(self._span(c), "loop", self._cond(c))
+
+    def while_stmt(self, c):
+        return A.Marker(self._span(c), "while", c[1])
+
+    def wend_stmt(self, c):
+        return A.Marker(self._span(c), "wend")
+
+    def select_stmt(self, c):
+        return A.Marker(self._span(c), "select", c[1])
+
+    def case_stmt(self, c):
+        return A.Marker(self._span(c), "case", list(c[1:]))
+
+    def default_stmt(self, c):
+        return A.Marker(self._span(c), "default")
+
+    def send_stmt(self, c):
+        return A.Marker(self._span(c), "send")
+
+    def goto_stmt(self, c):
+        return A.GoTo(self._span(c), str(c[1]))
+
+    def gosub_stmt(self, c):
+        return A.GoSub(self._span(c), str(c[1]))
+
+    def return_stmt(self, c):
+        return A.Return(self._span(c))
+
+    def exit_stmt(self, c):
+        return A.Exit(self._span(c), c[1].value.lower())
+
+    def call_stmt(self, c):
+        args = c[2] if len(c) > 2 and c[2] is not None else []
+        return A.CallStmt(self._span(c), str(c[1]), list(args))
+
+    def onerr_goto(self, c):
+        return A.OnErr(self._span(c), str(c[2]))
+
+    def onerr_value(self, c):
+        return A.OnErr(self._span(c), None)
+
+    def eresume_stmt(self, c):
+        if len(c) == 1:
+            return A.EResume(self._span(c), None)
+        t = c[1]
+        return A.EResume(self._span(c), "next" if t.type == "NEXT" else str(t))
+
+    def error_stmt(self, c):
+        return A.ErrorStmt(self._span(c), list(c[1:]))
+
+    def wait_stmt(self, c):
+        return A.Wait(self._span(c), list(c[1:]))
+
+    def trap_stmt(self, c):
+        exprs = [x for x in c[1:] if not isinstance(x, Token)]
+        toks = [x for x in c[1:] if isinstance(x, Token)]
+        action = toks[0].value.lower() if toks else None
+        target = str(toks[1]) if len(toks) > 1 else None
+        return A.Trap(self._span(c), exprs, action, target)
+
+    def xqt_stmt(self, c):
+        return A.Xqt(self._span(c), list(c[1]))
+
+    # -- input and output -------------------------------------------------------------------------------------
+    def print_stmt(self, c):
+        items, newline = (c[1] if len(c) > 1 else ([], True))
+        port = None
+        if items and isinstance(items[0], A.Port):
+            port, items = items[0].expr, items[1:]
+        return A.Print(self._span(c), port, items, newline)
+
+    def print_items(self, c):
+        trailing = isinstance(c[-1], Token) and c[-1].type == "TRAILING_COMMA"
+        return ([x for x in c if not isinstance(x, Token) or x.type != "TRAILING_COMMA"], not trailing)
+
+    def input_stmt(self, c):
+        return A.Input(self._span(c), False, list(c[1]))
+
+    def line_input_stmt(self, c):
+        return A.Input(self._span(c), True, list(c[1]))
+
+    # -- motion -----------------------------------------------------------------------------------------------
+    def motion_1(self, c):
+        return c[0]
+
+    motion_2 = motion_3 = motion_1
+
+    def motion(self, c):
+        cmd = c[0]
+        mods = A.MotionMods()
+        targets = []
+        for item in c[1:]:
+            if isinstance(item, tuple):
+                key, value = item
+                if key == "parallel":
+                    mods.parallel.extend(value)
+                else:
+                    setattr(mods, key, value)
+            else:
+                targets.append(item)
+        return A.Motion(self._span_of_token(cmd), cmd.value.lower(), targets, mods)
+
+    def mod_cp(self, c):
+        return ("cp", True)
+
+    def mod_ecp(self, c):
+        return ("ecp", True)
+
+    def mod_rot(self, c):
+        return ("rot", True)
+
+    def mod_sync(self, c):
+        return ("sync", True)
+
+    def mod_ljm(self, c):
+        return ("ljm", c[1] if len(c) > 1 else True)
+
+    def mod_arch(self, c):
+        return ("arch", int(c[0].value[1:]))
+
+    def mod_limz(self, c):
+        return ("limz", c[1])
+
+    def mod_till(self, c):
+        return ("till", c[1] if len(c) > 1 else True)
+
+    def mod_find(self, c):
+        return ("find", c[1] if len(c) > 1 else True)
+
+    def mod_sense(self, c):
+        return ("sense", c[1] if len(c) > 1 else True)
+
+    def mod_parallel(self, c):
+        return ("parallel", [x for x in c if x is not None])
+
+    def par_d(self, c):
+        return A.ParallelItem(float(c[0].value[1:].strip()), None)
+
+    def par_stmt(self, c):
+        return A.ParallelItem(None, c[0])
+
+    def pass_stmt(self, c):
+        return A.Pass(self._span(c), list(c[1]))
+
+    # -- assignment and commands ------------------------------------------------------------------------------
+    def assign_stmt(self, c):
+        target = c[0] if isinstance(c[0], A.Dotted) else A.Name(self._span_of_token(c[0]), str(c[0]))
+        return A.Assign(target.span, target, c[1])
+
+    def index_stmt(self, c):
+        sp = self._span(c)
+        args = list(c[1]) if c[1] is not None else []
+        if len(c) > 2 and c[2] is not None:
+            return A.Assign(sp, A.Call(sp, str(c[0]), args), c[2])
+        return A.Command(sp, str(c[0]), args)
+
+    def command_stmt(self, c):
+        args, as_arg = (c[1] if len(c) > 1 else ([], None))
+        return A.Command(self._span(c), str(c[0]), args, as_arg)
+
+    def cmd_args(self, c):
+        as_arg = None
+        if len(c) >= 2 and isinstance(c[-2], Token) and c[-2].type == "AS":
+            as_arg, c = c[-1], c[:-2]
+        elif c and isinstance(c[0], Token) and c[0].type == "AS":
+            return ([], c[1])
+        return (list(c), as_arg)
+
+    def args(self, c):
+        return list(c)
+
+    # -- expressions ------------------------------------------------------------------------------------------
+    def number(self, c):
+        text = c[0].value
+        sp = self._span_of_token(c[0])
+        if all(ch.isdigit() for ch in text):
+            return A.Num(sp, int(text), True)
+        return A.Num(sp, float(text), False)
+
+    def hex_number(self, c):
+        return A.Num(self._span_of_token(c[0]), int(c[0].value[2:], 16), True)
+
+    def bin_number(self, c):
+        return A.Num(self._span_of_token(c[0]), int(c[0].value[2:], 2), True)
+
+    def string(self, c):
+        return A.Str(self._span_of_token(c[0]), c[0].value[1:-1])
+
+    def name(self, c):
+        return A.Name(self._span_of_token(c[0]), str(c[0]))
+
+    def dotted(self, c):
+        return A.Dotted(self._span_of_token(c[0]), [str(t) for t in c])
+
+    def call(self, c):
+        return A.Call(self._span_of_token(c[0]), str(c[0]), list(c[1]) if c[1] is not None else [])
+
+    def binop(self, c):
+        return A.BinOp(c[0].span, c[1].value.lower(), c[0], c[2])
+
+    def eq(self, c):
+        return A.BinOp(c[0].span, "=", c[0], c[1])
+
+    def unop(self, c):
+        return A.UnOp(self._span_of_token(c[0]), c[0].value.lower(), c[1])
+
+    def power_op(self, c):
+        return A.BinOp(c[0].span, "^", c[0], c[1])
+
+    def colon(self, c):
+        return A.Colon(c[0].span, c[0], c[1])
+
+    def at_local(self, c):
+        return A.AtLocal(c[0].span, c[0], c[1])
+
+    def paren_list(self, c):
+        return A.ParenList(c[0].span, list(c))
+
+    def port(self, c):
+        return A.Port(c[0].span, c[0])
