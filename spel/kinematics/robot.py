@@ -11,7 +11,6 @@ paths); the tests hold them equal.
 from __future__ import annotations
 
 import importlib.metadata
-import importlib.resources
 import tomllib
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -145,7 +144,9 @@ def _extract_chain(model, tip_frame: str) -> JointChain:
 
 
 def _robots_dir() -> Path:
-    return Path(str(importlib.resources.files("spel.robots")))
+    from ..resources import robots_dir
+
+    return robots_dir()
 
 
 _CACHE: dict[str, RobotModel] = {}

@@ -49,6 +49,11 @@ def _controlled_frames(req: MotionRequest) -> list[np.ndarray]:
 
 
 def plan_cartesian(req: MotionRequest) -> Trajectory:
+    # the target itself must be reachable from the start configuration before anything moves
+    end = req.targets[-1].pose
+    q_end, ok = req.robot.solver.solve(req.flange_from_tcp(end)[None], req.q0, None, path=False)
+    if not ok[0]:
+        raise MotionError(4010, "Target cannot be reached: no inverse kinematics solution")
     frames = _controlled_frames(req)
     pos = [F[:3, 3] for F in frames]
     kind = req.command

@@ -5,7 +5,6 @@ and a caret excerpt.
 """
 from __future__ import annotations
 
-import importlib.resources
 import threading
 from pathlib import Path
 
@@ -29,7 +28,9 @@ _PRETTY = {"_NL": "end of line", "NAME": "a name", "CALL_NAME": "a name", "NUMBE
 
 
 def grammar_text() -> str:
-    return (importlib.resources.files("spel.grammar") / "spel.lark").read_text(encoding="utf-8")
+    from ..resources import grammar_file
+
+    return grammar_file().read_text(encoding="utf-8")
 
 
 def _parser() -> Lark:

@@ -1,0 +1,113 @@
+"""FK against Pinocchio, IK round trips on every branch, frame math against hand-computed values."""
+import numpy as np
+import pytest
+
+from spel.kinematics.frames import (inv_pose, pose_from_xyzuvw, rot_from_uvw, slerp, uvw_from_rot,
+                                    xyzuvw_from_pose)
+from spel.kinematics.ik import Config, j6flag_of
+from spel.kinematics.robot import load_robot
+
+
+def test_uvw_convention_is_rz_ry_rx():
+    # U = 90 about Z maps X to Y
+    R = rot_from_uvw(90, 0, 0)
+    assert np.allclose(R @ [1, 0, 0], [0, 1, 0])
+    # V = 90 about Y maps Z to X
+    assert np.allclose(rot_from_uvw(0, 90, 0) @ [0, 0, 1], [1, 0, 0])
+    # W = 90 about X maps Y to Z
+    assert np.allclose(rot_from_uvw(0, 0, 90) @ [0, 1, 0], [0, 0, 1])
+
+
+def test_6axis_zero_pose_orientation_is_epson_u0_v_minus90_w_minus90():
+    # Language Reference Where example: U 0, V -90, W -90 = [[0,1,0],[0,0,1],[1,0,0]]
+    R = rot_from_uvw(0, -90, -90)
+    assert np.allclose(R, [[0, 1, 0], [0, 0, 1], [1, 0, 0]])
+    assert np.allclose(uvw_from_rot(R), [0, -90, -90])
+
+
+def test_uvw_round_trip():
+    rng = np.random.default_rng(94322)
+    for _ in range(200):
+        u, w = rng.uniform(-179, 179, 2)
+        v = rng.uniform(-89, 89)
+        assert np.allclose(uvw_from_rot(rot_from_uvw(u, v, w)), [u, v, w], atol=1e-9)
+
+
+def test_closed_form_inverse():
+    T = pose_from_xyzuvw(10, -20, 30, 40, 50, 60)
+    assert np.allclose(inv_pose(T) @ T, np.eye(4), atol=1e-12)
+    assert np.allclose(inv_pose(T), np.linalg.inv(T), atol=1e-12)
+
+
+def test_slerp_midpoint_of_a_90_degree_turn_is_45():
+    R = slerp(np.eye(3), rot_from_uvw(90, 0, 0), np.array([0.5]))
+    assert np.allclose(uvw_from_rot(R[0]), [45, 0, 0])
+
+
+@pytest.mark.parametrize("rid,expected", [
+    ("cx4", [0, 412.5, 610, 0, -90, -90]),   # Epson's CX4 table: flange at (0, 412.5, 610) mm, U0 V-90 W-90
+    ("gx8", [450, 0, 0, 0, 0, 0]),           # 200 + 250 mm arms along +X, Z 0 at the top of the stroke
+])
+def test_zero_joint_pose(rid, expected):
+    r = load_robot(rid)
+    assert np.allclose(xyzuvw_from_pose(r.fk(np.zeros(r.n))), expected, atol=1e-9)
+
+
+@pytest.mark.parametrize("rid", ["cx4", "gx8", "ur5"])
+def test_numpy_fk_equals_pinocchio(rid):
+    r = load_robot(rid)
+    rng = np.random.default_rng(7)
+    Q = rng.uniform(r.range[:, 0], r.range[:, 1], size=(20, r.n))
+    batch = r.fk(Q)
+    for q, T in zip(Q, batch):
+        assert np.allclose(T, r.fk_pinocchio(q), atol=1e-9)
+
+
+def test_cx4_closed_form_ik_recovers_every_branch():
+    r = load_robot("cx4")
+    rng = np.random.default_rng(11)
+    seen = set()
+    for _ in range(400):
+        q = rng.uniform(r.range[:, 0] * 0.95, r.range[:, 1] * 0.95)
+        cfg = r.solver.config_of(q)
+        seen.add((cfg.hand, cfg.elbow, cfg.wrist))
+        qs, ok = r.solver.solve(r.fk(q)[None], r.home, cfg)
+        assert ok[0]
+        assert np.allclose(qs[0], q, atol=1e-6), (q, qs[0], cfg)
+    assert len(seen) == 8  # all hand x elbow x wrist branches were exercised
+
+
+def test_cx4_ik_picks_the_branch_the_flags_ask_for():
+    r = load_robot("cx4")
+    T = r.fk(np.array([10.0, -20, 40, 30, 50, 60]))
+    for hand in "RL":
+        for elbow in "AB":
+            for wrist in ("NF", "F"):
+                q, ok = r.solver.solve(T[None], r.home, Config(hand, elbow, wrist))
+                if ok[0] and not r.out_of_range(q[0]).any():
+                    got = r.solver.config_of(q[0])
+                    assert (got.hand, got.elbow, got.wrist) == (hand, elbow, wrist)
+                    assert np.allclose(r.fk(q[0]), T, atol=1e-9)
+
+
+def test_j6_flag_ranges():
+    # J6Flag v: J6 in (-180(v+1), -180v] or (180v, 180(v+1)]
+    assert list(j6flag_of(np.array([0, 180, 181, -180, -179, 360, 361, -539, -540]))) == [0, 0, 1, 1, 0, 1, 2, 2, 3]
+
+
+def test_gx8_ik_hand_flags():
+    r = load_robot("gx8")
+    T = r.fk(np.array([30.0, 60.0, -50.0, 10.0]))
+    qL, _ = r.solver.solve(T[None], r.home, Config(hand="L"))
+    qR, _ = r.solver.solve(T[None], r.home, Config(hand="R"))
+    assert np.allclose(qL[0], [30, 60, -50, 10], atol=1e-9)
+    assert qR[0][1] == pytest.approx(-60.0)
+    assert np.allclose(r.fk(qR[0]), T, atol=1e-9)
+
+
+def test_ur5_numeric_ik_converges_from_a_nearby_seed():
+    r = load_robot("ur5")
+    q = np.array([10.0, -80, 70, -60, -80, 20])
+    qs, ok = r.solver.solve(r.fk(q)[None], q + 3.0)
+    assert ok[0]
+    assert np.allclose(r.fk(qs[0]), r.fk(q), atol=1e-6)
