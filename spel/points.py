@@ -78,7 +78,7 @@ class Point:
         """``XY(200.000, 0.000, -20.000, 0.000) /R /0`` as PList prints it."""
         vals = self.coords if six else self.coords[:4]
         flags = self.config.flags_text()
-        text = "XY(" + ", ".join(f"{v:.3f}" for v in vals) + ")"
+        text = "XY(" + ", ".join(f"{round(v, 3) + 0.0:.3f}" for v in vals) + ")"
         return f"{text} {flags + ' ' if flags else ''}/{self.local}"
 
 

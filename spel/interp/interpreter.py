@@ -21,6 +21,7 @@ from ..syntax import ast as A
 from . import values as V
 from .control import (ControlFlow, ExitDo, ExitFor, ExitFunction, GotoSignal, ResumeSignal, ReturnSignal,
                       TaskQuit)
+from . import motion_stmt
 from .program import Program, walk_lists, walk_stmts
 from .scheduler import NEVER, Scheduler, Task
 
@@ -114,6 +115,7 @@ class Interpreter:
         self._label_loc: dict[str, dict[str, tuple[list, int]]] = {}
         self._hoisted: dict[str, list[A.Decl]] = {}
         self._print_pending: dict[int, bool] = {}
+        from . import robot_commands  # noqa: F401 - registers the robot commands
         from .builtins import FUNCTIONS
         from .commands import COMMANDS
 
@@ -432,19 +434,10 @@ class Interpreter:
         var.dims, var.value = new.dims, new.value
 
     def exec_pass(self, stmt, frame):
-        raise SpelRuntimeError(3006, "Pass is not emulated yet")
+        motion_stmt.exec_pass(self, stmt, frame)
 
     def exec_motion(self, stmt: A.Motion, frame):
-        m = stmt.mods
-        targets = [self.eval_point(t, frame) for t in stmt.targets]
-        unsupported = [k for k in ("sync", "ljm", "limz", "till", "find", "sense") if getattr(m, k)]
-        if m.parallel or m.arch is not None or unsupported:
-            raise SpelRuntimeError(3006, f"{stmt.command.capitalize()} modifier "
-                                         f"{(unsupported or ['parallel processing' if m.parallel else 'C (arch)'])[0]} "
-                                         "is not emulated yet")
-        ticks = self.ctl.motion(stmt.command, targets, line=stmt.span.line, now_tick=self.sched.tick, ecp=m.ecp,
-                                rot=m.rot, cp=m.cp)
-        self.sched.sleep(ticks)
+        motion_stmt.exec_motion(self, stmt, frame)
 
     # ---- functions -----------------------------------------------------------------------------------------
     def call_function(self, fn: A.Function, args: list, caller: Frame | None, span, values: bool = False):

@@ -1,0 +1,49 @@
+"""The Command Window: loose SPEL+ statements run at once against one persistent controller.
+
+Points, tools, ECPs, variables and the robot's position persist between calls, as in RC+'s Command Window. Used
+by ``spel shell``, by the debugger's ``!statement`` and by the Remote Ethernet server's ``$Execute``.
+"""
+from __future__ import annotations
+
+import io
+import threading
+
+from .controller import Controller
+from .errors import Span
+from .interp.interpreter import Frame, Interpreter
+from .interp.program import Program
+from .kinematics.robot import load_robot
+from .syntax import ast as A
+from .syntax.parser import parse_statements
+
+COMMAND_FUNCTION = "<command>"
+
+
+class Console:
+    """``execute(text) -> printed output``; raises :class:`spel.errors.SpelError` on a SPEL+ error."""
+
+    def __init__(self, robot: str = "cx4", program: Program | None = None, controller: Controller | None = None,
+                 dt: float = 0.001, record: bool = True):
+        self.ctl = controller or Controller(load_robot(robot), dt=dt, record=record)
+        self.program = program or Program.build([])
+        self.out = io.StringIO()
+        self.interp = Interpreter(self.program, self.ctl, out=self.out)
+        self.task = self.interp.sched.main_task(COMMAND_FUNCTION)
+        self.function = A.Function(COMMAND_FUNCTION, [], None, [], Span(COMMAND_FUNCTION, 1))
+        self.frame = Frame(self.function, {}, self.task)
+        self.task.frames.append(self.frame)
+        self.lock = threading.Lock()
+
+    def execute(self, text: str) -> str:
+        with self.lock:
+            stmts = parse_statements(text.rstrip("\n") + "\n", COMMAND_FUNCTION)
+            start = len(self.out.getvalue())
+            for s in stmts:
+                if isinstance(s, A.Decl):
+                    for v in s.vars:
+                        self.frame.locals[v.name.lower()] = self.interp._new_var(s.type, v, self.frame)
+            try:
+                self.interp.run_block(stmts, self.frame)
+            finally:
+                self.ctl.advance(self.interp.sched.tick, self.frame.line)
+            return self.out.getvalue()[start:]

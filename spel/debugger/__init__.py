@@ -1,0 +1,1 @@
+"""Step-through debugger (tracing core, REPL) and command window."""

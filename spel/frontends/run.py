@@ -1,0 +1,53 @@
+"""``spel run``: run a program and write its trace."""
+from __future__ import annotations
+
+import sys
+
+from ..errors import SpelError
+
+
+def add_run_options(p):
+    p.add_argument("program", nargs="+", help="program file(s) (.prg) or a project folder")
+    p.add_argument("--robot", default="cx4", help="robot id (cx4, gx8, ur5) or a .toml/.urdf file (default cx4)")
+    p.add_argument("--function", default="main", help="function to start (default main)")
+    p.add_argument("--points", help="point file (.pts) to load")
+    p.add_argument("--dt", type=float, default=0.001, help="sample period in seconds (default 0.001)")
+    p.add_argument("--max-time", type=float, default=3600.0, help="simulated time limit in s (default 3600)")
+    p.add_argument("--max-steps", type=float, default=10_000_000, help="statement limit (default 10 million)")
+    p.add_argument("--realtime", action="store_true", help="pace the simulated clock to wall time")
+
+
+def add_parser(sub):
+    p = sub.add_parser("run", help="run a program and write its joint trajectory")
+    add_run_options(p)
+    p.add_argument("--trace", help="write the trace (CSV) to this file")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..interp.interpreter import run_in_big_stack
+    from ..project import open_session
+
+    if args.dt <= 0 or args.dt > 1:
+        print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
+        return 2
+    session = None
+    status = 0
+    try:
+        session = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt,
+                               max_time=args.max_time, max_steps=args.max_steps, realtime=args.realtime)
+        run_in_big_stack(session.interpreter.run, args.function)
+    except SpelError as e:
+        sys.stdout.flush()
+        print(e.format(), file=sys.stderr)
+        status = 1
+    finally:
+        if session is not None:
+            ctl = session.controller
+            if args.trace and ctl.trace is not None:
+                ctl.trace.write_csv(args.trace)
+            t = session.interpreter.sched.tick * ctl.dt
+            print(f"spel: cycle time {t:.3f} s, {len(ctl.motions)} motion{'s' if len(ctl.motions) != 1 else ''}"
+                  + (f", trace {args.trace} ({len(ctl.trace)} samples)" if args.trace and ctl.trace else ""),
+                  file=sys.stderr)
+    return status

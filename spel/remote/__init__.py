@@ -1,0 +1,1 @@
+"""RC+ Remote Ethernet server: the emulator as a virtual controller over TCP."""

@@ -1,0 +1,1 @@
+"""Trace tools: formats, diff, plot, cycle-time report."""
