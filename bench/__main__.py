@@ -1,0 +1,237 @@
+"""Benchmarks: ``python -m bench [--tiny] [--out FILE]``.
+
+Prints one table and writes ``bench/RESULTS.md`` (not in ``--tiny`` mode, which the test suite runs so the
+benchmarks cannot rot). Every number is a rate or a ratio measured in this one run, on this machine:
+
+* parse: lines per second on a large generated program;
+* interpreter: statements per second;
+* motion: simulated seconds per wall second at dt = 1 ms, without a trace and with an .npz trace, for Go, Move,
+  Arc3, Move ECP and Arc3 ECP on cx4, and Move on gx8 and ur5;
+* IK: closed-form solves per second in batch against Pinocchio CLIK solved per sample, in the same run;
+* start-up: wall time of ``spel run`` on a one-line program;
+* memory: peak RSS of ``spel run`` on a 330 s program writing an .npz trace.
+"""
+from __future__ import annotations
+
+import argparse
+import io
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT))
+
+SETUP = {
+    "cx4": "Motor On; Power High; Speed 50; Accel 50, 50; SpeedS 200; AccelS 2000, 2000\n"
+           "TLSet 1, XY(0, 0, 100, 0, 0, 0); Tool 1\nECPSet 1, XY(300, 150, 250, 0, 0, 0)\n"
+           "Go XY(300, 0, 350, 0, 0, 180)\n",
+    "gx8": "Motor On; Power High; Speed 50; Accel 50, 50; SpeedS 500; AccelS 5000, 5000\n"
+           "Go XY(300, 100, -50, 0)\n",
+    "ur5": "Motor On; Power High; Speed 50; Accel 50, 50; SpeedS 200; AccelS 2000, 2000\n"
+           "Go XY(400, 100, 400, 0, 180, 0)\n",
+}
+#: (name, robot, the repeated motion pair)
+MOTION_CASES = [
+    ("Go", "cx4", "Go XY(300, 200, 300, 30, 0, 180); Go XY(300, 0, 350, 0, 0, 180)"),
+    ("Move", "cx4", "Move XY(300, 200, 300, 30, 0, 180); Move XY(300, 0, 350, 0, 0, 180)"),
+    ("Arc3", "cx4", "Arc3 XY(350, 100, 330, 15, 0, 180), XY(300, 200, 300, 30, 0, 180); "
+                    "Arc3 XY(250, 100, 330, 15, 0, 180), XY(300, 0, 350, 0, 0, 180)"),
+    ("Move ECP", "cx4", "ECP 1; Move XY(300, 40, 350, 20, 5, 180) ECP; Move XY(300, 0, 350, 0, 0, 180) ECP"),
+    ("Arc3 ECP", "cx4", "ECP 1; Arc3 XY(320, 20, 350, 10, 0, 180), XY(300, 40, 350, 20, 0, 180) ECP; "
+                        "Arc3 XY(280, 20, 350, 10, 0, 180), XY(300, 0, 350, 0, 0, 180) ECP"),
+    ("Move", "gx8", "Move XY(300, -100, -80, 45); Move XY(300, 100, -50, 0)"),
+    ("Move", "ur5", "Move XY(400, 250, 400, 0, 180, 0); Move XY(400, 100, 400, 0, 180, 0)"),
+]
+
+
+def _console(robot, record):
+    from spel.console import Console
+
+    c = Console(robot=robot, record=record)
+    c.execute(SETUP[robot])
+    return c
+
+
+def bench_motion(robot: str, pair: str, repeats: int, trace: bool) -> tuple[float, float]:
+    """(simulated seconds, wall seconds) for ``repeats`` runs of a motion pair, with or without an .npz trace."""
+    c = _console(robot, record=trace)
+    tick0 = c.interp.sched.tick
+    t0 = time.perf_counter()
+    for _ in range(repeats):
+        c.execute(pair)
+    if trace:
+        with tempfile.TemporaryDirectory() as d:
+            _write_npz(c.ctl.trace, Path(d) / "bench.npz")
+    wall = time.perf_counter() - t0
+    return (c.interp.sched.tick - tick0) * c.ctl.dt, wall
+
+
+def _write_npz(recorder, path):
+    writer = getattr(recorder, "write", None)
+    if writer is not None:
+        try:
+            writer(path)
+            return
+        except TypeError:
+            pass
+    t, line, q, pose = recorder.arrays()
+    np.savez(path, t=t, line=line, q=q, pose=pose)
+
+
+def bench_parse(lines: int) -> float:
+    try:
+        from bench.parse import measure_parse  # written with the grammar
+
+        return float(measure_parse(lines)["lines_per_s"])
+    except (ImportError, KeyError, TypeError):
+        pass
+    from spel.syntax.parser import parse_text
+
+    body = textwrap.dedent("""\
+        ' pick the next part
+        If count Mod 2 = 0 Then
+            Go P(count) +Z(20) :U(30) /R
+        Else
+            Move Pick -X(5) CP
+        EndIf
+        x = a / b + c * 2 Mod 3
+        Print "part ", count, " done"; count = count + 1
+    """)
+    n_blocks = max(lines // 8, 1)
+    src = "Function main\n" + body * n_blocks + "Fend\n"
+    t0 = time.perf_counter()
+    parse_text(src, "bench.prg")
+    return (n_blocks * 8 + 2) / (time.perf_counter() - t0)
+
+
+def bench_interpreter(n: int) -> float:
+    from spel.console import Console
+
+    c = Console(record=False)
+    src = f"Integer i; Real x\nFor i = 1 To {n}\n  x = x + i * 2\n  If x > 1000000 Then x = 0\nNext i\n"
+    steps0 = c.interp.steps
+    t0 = time.perf_counter()
+    c.execute(src)
+    return (c.interp.steps - steps0) / (time.perf_counter() - t0)
+
+
+def bench_ik(batch: int, clik: int) -> tuple[float, float]:
+    """(closed-form solves/s in one batch, Pinocchio CLIK solves/s one pose at a time) on cx4."""
+    from spel.kinematics.ik import NumericSolver
+    from spel.kinematics.robot import load_robot
+
+    r = load_robot("cx4")
+    rng = np.random.default_rng(5)
+    q0 = np.array([10.0, -20, 40, 30, 50, 60])
+    Q = q0 + rng.uniform(-10, 10, size=(batch, 6))
+    T = r.fk(Q) @ np.linalg.inv(np.eye(4))
+    cfg = r.solver.config_of(q0)
+    t0 = time.perf_counter()
+    r.solver.solve(T, q0, cfg, path=False)
+    closed = batch / (time.perf_counter() - t0)
+    numeric = NumericSolver(r)
+    t0 = time.perf_counter()
+    for k in range(clik):
+        numeric.solve(T[k:k + 1], Q[k] + 0.5, None)
+    per_sample = clik / (time.perf_counter() - t0)
+    return closed, per_sample
+
+
+def bench_startup(repeats: int) -> float:
+    with tempfile.TemporaryDirectory() as d:
+        prg = Path(d) / "one.prg"
+        prg.write_text('Function main\n  Print "hi"\nFend\n')
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "spel", "run", str(prg)], capture_output=True, check=True,
+                           cwd=ROOT)
+            times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def bench_memory(seconds: float) -> tuple[float, float]:
+    """(peak RSS in MB, simulated s) of ``spel run`` on a program of about ``seconds`` simulated seconds."""
+    with tempfile.TemporaryDirectory() as d:
+        prg = Path(d) / "long.prg"
+        loops = max(int(seconds / 2.2), 1)
+        prg.write_text(textwrap.dedent(f"""\
+            Function main
+                Integer i
+                Motor On
+                Power High
+                SpeedS 200
+                AccelS 2000, 2000
+                Go XY(300, 0, 350, 0, 0, 180)
+                For i = 1 To {loops}
+                    Move XY(300, 200, 300, 30, 0, 180)
+                    Move XY(300, 0, 350, 0, 0, 180)
+                Next
+            Fend
+            """))
+        out = Path(d) / "long.npz"
+        code = ("import resource, subprocess, sys; "
+                f"r = subprocess.run([sys.executable, '-m', 'spel', 'run', {str(prg)!r}, '--trace', {str(out)!r}], "
+                "capture_output=True, text=True); "
+                "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); print(r.stderr)")
+        res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+        lines = res.stdout.splitlines()
+        rss_mb = int(lines[0]) / 1024.0
+        sim = float("nan")
+        for ln in lines[1:]:
+            if "cycle time" in ln:
+                sim = float(ln.split("cycle time")[1].split("s,")[0])
+        return rss_mb, sim
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--tiny", action="store_true", help="tiny sizes (for the test suite); writes no RESULTS.md")
+    ap.add_argument("--out", default=str(HERE / "RESULTS.md"))
+    args = ap.parse_args(argv)
+    tiny = args.tiny
+    rows: list[tuple[str, str, str]] = []
+
+    def row(name, value, target=""):
+        rows.append((name, value, target))
+        print(f"{name:<44} {value:>22}  {target}", flush=True)
+
+    print(f"{'benchmark':<44} {'measured':>22}  target")
+    row("parse (lines/s)", f"{bench_parse(400 if tiny else 40000):,.0f}", ">= 20,000")
+    row("interpreter (statements/s)", f"{bench_interpreter(200 if tiny else 100000):,.0f}", "")
+    for name, robot, pair in MOTION_CASES:
+        reps = 1 if tiny else 10
+        sim, wall = bench_motion(robot, pair, reps, trace=False)
+        target = ">= 5000x" if name == "Go" else (">= 1000x" if robot == "cx4" else "")
+        row(f"{name} on {robot}, no trace (sim s / wall s)", f"{sim / wall:,.0f}x", target)
+        sim, wall = bench_motion(robot, pair, reps, trace=True)
+        row(f"{name} on {robot}, .npz trace (sim s / wall s)", f"{sim / wall:,.0f}x",
+            ">= 500x" if robot == "cx4" and name != "Go" else "")
+    closed, clik = bench_ik(2000 if tiny else 200000, 20 if tiny else 500)
+    row("IK closed form, batch (solves/s)", f"{closed:,.0f}", ">= 1,000,000")
+    row("IK Pinocchio CLIK per sample (solves/s)", f"{clik:,.0f}", "")
+    row("IK closed form / CLIK per sample", f"{closed / clik:,.0f}x", ">= 20x")
+    row("spel run start-up, one-line program (s)", f"{bench_startup(1 if tiny else 5):.3f}", "< 1.0")
+    rss, sim = bench_memory(5 if tiny else 330)
+    row(f"peak RSS, {sim:.0f} s program with .npz trace (MB)", f"{rss:.0f}", "< 400")
+    if not tiny:
+        lines = ["# Benchmark results", "", f"Measured by `python -m bench` on {time.strftime('%Y-%m-%d')}, "
+                 f"{os.cpu_count()} cores, Python {sys.version.split()[0]}; every number from one run.", "",
+                 "| benchmark | measured | target |", "| --- | --- | --- |"]
+        lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+        Path(args.out).write_text("\n".join(lines) + "\n")
+        print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
