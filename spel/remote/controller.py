@@ -1,0 +1,421 @@
+"""The virtual controller behind the Remote Ethernet server: one state shared by every connection.
+
+:class:`RemoteController` answers parsed requests (:mod:`spel.remote.protocol`) with reply lines. It knows the
+protocol's rules (login, which commands are accepted while ``$Execute`` runs or a program runs, the status
+flags) and delegates the language to a :class:`spel.console.Console` (``$Execute``, Motor, Home) and to a
+:class:`spel.remote.runner.ProgramRun` (``$Start``). Every method is thread-safe: requests are serialised
+by one lock, except ``$Execute`` and ``$Home``, which run outside it (in the caller's worker thread) with the
+controller marked busy, so that ``$GetStatus`` and ``$Abort`` are answered meanwhile, as on the real one.
+
+Decisions where Epson is silent are in docs/semantics.md, "Remote Ethernet".
+"""
+from __future__ import annotations
+
+import logging
+import sys
+import threading
+
+from ..console import Console
+from ..errors import SpelError, SpelSyntaxError
+from ..interp import values as V
+from ..interp.control import TaskQuit
+from . import protocol as P
+from .protocol import ProtocolError, Request, reply_ok
+from .runner import ProgramRun, sync_clock
+
+log = logging.getLogger("spel.remote")
+
+MAX_BIT = 65535  # I/O and memory I/O bit numbers, as the SPEL+ I/O commands accept
+MAX_FUNCTION = 63  # $Start,n -> main, main1 .. main63
+ALLOWED_WHILE_EXECUTING = {"GetStatus", "Abort"}
+ABORTED = P.SYSTEM  # reply code of an $Execute stopped by $Abort
+GET_TYPES = {"boolean", "byte", "double", "integer", "long", "real", "short", "string", "int32", "int64",
+             "ubyte", "ushort", "uint32", "uint64"}
+
+
+class Connection:
+    """Per-connection state: only the login."""
+
+    def __init__(self, peer: str = ""):
+        self.peer = peer
+        self.logged_in = False
+
+
+def start_function(n: int) -> str:
+    """``$Start,n``: 0 -> ``main``, 1..63 -> ``main1``..``main63`` (Epson's main function numbers)."""
+    return "main" if n == 0 else f"main{n}"
+
+
+class RemoteController:
+    def __init__(self, console: Console, password: str = "", realtime: bool = False, program_out=None,
+                 base_dir=None):
+        self.console = console
+        self.ctl = console.ctl
+        self.program = console.program
+        self.password = password
+        self.realtime = realtime
+        self.program_out = program_out or sys.stdout
+        self.base_dir = base_dir
+        console.interp.sched.realtime = realtime
+        self.lock = threading.RLock()
+        self.executing = False  # an $Execute or $Home is running
+        self.run: ProgramRun | None = None
+        self.error_code = 0  # the controller's error state (0 = none), shown by GetStatus, cleared by Reset
+        self._abort = False
+
+    # -- status ---------------------------------------------------------------------------------------------
+    @property
+    def running(self) -> bool:
+        return self.run is not None and self.run.running
+
+    def flags(self) -> dict[str, bool]:
+        paused = self.running and self.run.paused
+        busy = self.running or self.executing
+        return {"Auto": True, "Error": self.error_code != 0, "Paused": paused, "Running": busy and not paused,
+                "Ready": not busy}
+
+    # -- entry point ----------------------------------------------------------------------------------------
+    def handle(self, conn: Connection, line: str) -> str:
+        """One request line -> one reply line (without the terminator)."""
+        try:
+            req = P.parse_line(line)
+        except ProtocolError as e:
+            return P.reply_error(e.command, e.code)
+        try:
+            return self._dispatch(conn, req)
+        except ProtocolError as e:
+            return P.reply_error(req.command, e.code)
+        except SpelError as e:
+            log.info("%s: error %d: %s", req.command, e.number, e.message)
+            return P.reply_error(req.command, e.number)
+        except Exception:  # noqa: BLE001 - a bug of ours must not take the server down
+            log.exception("internal error on %r", line[:200])
+            return P.reply_error(req.command, P.SYSTEM)
+
+    def _dispatch(self, conn: Connection, req: Request) -> str:
+        if req.command == "Login":
+            return self.login(conn, req)
+        if not conn.logged_in:
+            raise ProtocolError(P.UNKNOWN, req.command, "not logged in")
+        if req.command in ("Execute", "Home"):
+            return self._busy_command(req)
+        with self.lock:
+            if self.executing and req.command not in ALLOWED_WHILE_EXECUTING:
+                raise ProtocolError(P.EXECUTING, req.command)
+            return getattr(self, "cmd_" + req.command.lower())(conn, req)
+
+    # -- login ----------------------------------------------------------------------------------------------
+    def login(self, conn: Connection, req: Request) -> str:
+        given = P.unquote(req.params[0]) if req.params else ""
+        if self.password and given != self.password:
+            conn.logged_in = False
+            raise ProtocolError(P.BAD_PASSWORD, "Login")
+        conn.logged_in = True
+        return reply_ok("Login")
+
+    def cmd_logout(self, conn, req):
+        conn.logged_in = False
+        return reply_ok("Logout")
+
+    # -- programs -------------------------------------------------------------------------------------------
+    def cmd_start(self, conn, req):
+        n = P.parse_int(self._one(req), "Start", low=0, high=MAX_FUNCTION)
+        if self.running or self.error_code:
+            raise ProtocolError(P.NOT_READY, "Start", "a program is running or the controller is in error")
+        name = start_function(n)
+        if name not in self.program.functions:
+            raise ProtocolError(P.NO_PARAM, "Start", f"function {name} is not defined")
+        run = ProgramRun(self.program, self.ctl, name, out=self.program_out, realtime=self.realtime,
+                         base_dir=self.base_dir, on_end=self._program_ended)
+        # the Command Window and the program see the same global variables (Epson resets them at Start)
+        self.console.interp.globals = run.interp.globals
+        self.console.interp.module_vars = run.interp.module_vars
+        self.run = run
+        log.info("start %s", name)
+        run.start()
+        return reply_ok("Start")
+
+    def _program_ended(self, run: ProgramRun):
+        if run.error is not None:
+            with self.lock:
+                self.error_code = run.error.number
+            log.warning("program %s stopped by error: %s", run.function, run.error.format())
+        else:
+            log.info("program %s ended", run.function)
+
+    def cmd_stop(self, conn, req):
+        if self.run is not None and self.run.running:
+            if not self.run.stop():
+                raise ProtocolError(P.SYSTEM, "Stop", "the program did not stop")
+        return reply_ok("Stop")
+
+    def cmd_pause(self, conn, req):
+        if not self.running:
+            raise ProtocolError(P.NOT_READY, "Pause", "no program is running")
+        self.run.pause()
+        return reply_ok("Pause")
+
+    def cmd_continue(self, conn, req):
+        if not (self.running and self.run.paused):
+            raise ProtocolError(P.NOT_READY, "Continue", "no program is paused")
+        self.run.resume()
+        return reply_ok("Continue")
+
+    def cmd_reset(self, conn, req):
+        if self.running:
+            raise ProtocolError(P.NOT_READY, "Reset", "a program is running")
+        self.error_code = 0
+        self.ctl.reset_params()
+        self.ctl.outputs.clear()
+        return reply_ok("Reset")
+
+    # -- robot ----------------------------------------------------------------------------------------------
+    def _robot_param(self, req) -> int:
+        return P.parse_int(self._one(req), req.command, low=0, high=1)
+
+    def _idle_only(self, command):
+        if self.running:
+            raise ProtocolError(P.NOT_READY, command, "a program is running")
+
+    def cmd_setmotorson(self, conn, req):
+        self._robot_param(req)
+        self._idle_only(req.command)
+        self._console("Motor On")
+        return reply_ok(req.command)
+
+    def cmd_setmotorsoff(self, conn, req):
+        self._robot_param(req)
+        self._idle_only(req.command)
+        self._console("Motor Off")
+        return reply_ok(req.command)
+
+    def cmd_setcurrobot(self, conn, req):
+        P.parse_int(self._one(req), req.command, low=1, high=1)
+        return reply_ok(req.command)
+
+    def cmd_getcurrobot(self, conn, req):
+        return reply_ok(req.command, 1)
+
+    def _home_statement(self) -> str:
+        joints = ", ".join(f"{v:g}" for v in self.ctl.robot.home)
+        return f"Go JA({joints})"
+
+    # -- I/O ------------------------------------------------------------------------------------------------
+    def _bit(self, text, command, high=MAX_BIT):
+        return P.parse_int(text, command, low=0, high=high)
+
+    def _get_port(self, table, port, width):
+        return sum(table.get(port * width + i, 0) << i for i in range(width))
+
+    def _set_port(self, table, port, width, value):
+        for i in range(width):
+            table[port * width + i] = (value >> i) & 1
+        self._poke()
+
+    def cmd_getio(self, conn, req):
+        return reply_ok(req.command, self.ctl.inputs.get(self._bit(self._one(req), req.command), 0))
+
+    def cmd_setio(self, conn, req):
+        bit, val = self._two(req)
+        self.ctl.outputs[self._bit(bit, req.command)] = P.parse_int(val, req.command, low=0, high=1)
+        self._poke()
+        return reply_ok(req.command)
+
+    def cmd_getiobyte(self, conn, req):
+        port = self._bit(self._one(req), req.command, MAX_BIT // 8)
+        return reply_ok(req.command, f"{self._get_port(self.ctl.inputs, port, 8):02X}")
+
+    def cmd_setiobyte(self, conn, req):
+        port, val = self._two(req)
+        self._set_port(self.ctl.outputs, self._bit(port, req.command, MAX_BIT // 8), 8,
+                       P.parse_int(val, req.command, low=0, high=0xFF, hex_=True))
+        return reply_ok(req.command)
+
+    def cmd_getioword(self, conn, req):
+        port = self._bit(self._one(req), req.command, MAX_BIT // 16)
+        return reply_ok(req.command, f"{self._get_port(self.ctl.inputs, port, 16):04X}")
+
+    def cmd_setioword(self, conn, req):
+        port, val = self._two(req)
+        self._set_port(self.ctl.outputs, self._bit(port, req.command, MAX_BIT // 16), 16,
+                       P.parse_int(val, req.command, low=0, high=0xFFFF, hex_=True))
+        return reply_ok(req.command)
+
+    def cmd_getmemio(self, conn, req):
+        return reply_ok(req.command, self.ctl.memio.get(self._bit(self._one(req), req.command), 0))
+
+    def cmd_setmemio(self, conn, req):
+        bit, val = self._two(req)
+        self.ctl.memio[self._bit(bit, req.command)] = P.parse_int(val, req.command, low=0, high=1)
+        self._poke()
+        return reply_ok(req.command)
+
+    def cmd_getmemiobyte(self, conn, req):
+        port = self._bit(self._one(req), req.command, MAX_BIT // 8)
+        return reply_ok(req.command, f"{self._get_port(self.ctl.memio, port, 8):02X}")
+
+    def cmd_setmemiobyte(self, conn, req):
+        port, val = self._two(req)
+        self._set_port(self.ctl.memio, self._bit(port, req.command, MAX_BIT // 8), 8,
+                       P.parse_int(val, req.command, low=0, high=0xFF, hex_=True))
+        return reply_ok(req.command)
+
+    def cmd_getmemioword(self, conn, req):
+        port = self._bit(self._one(req), req.command, MAX_BIT // 16)
+        return reply_ok(req.command, f"{self._get_port(self.ctl.memio, port, 16):04X}")
+
+    def cmd_setmemioword(self, conn, req):
+        port, val = self._two(req)
+        self._set_port(self.ctl.memio, self._bit(port, req.command, MAX_BIT // 16), 16,
+                       P.parse_int(val, req.command, low=0, high=0xFFFF, hex_=True))
+        return reply_ok(req.command)
+
+    # -- variables ------------------------------------------------------------------------------------------
+    def _variable(self, ref: str, command: str):
+        """``name`` or ``name(i[,j[,k]])`` -> (Variable, flat index or None)."""
+        from .variables import parse_ref
+
+        name, subs = parse_ref(ref, command)
+        var = self.console.interp.globals.get(name.lower())
+        if var is None:
+            raise ProtocolError(P.NO_PARAM, command, f"no global variable {name}")
+        if subs is None:
+            return var, None
+        if var.dims is None or len(subs) != len(var.dims):
+            raise ProtocolError(P.NO_PARAM, command, f"{name}: wrong number of subscripts")
+        flat = 0
+        for i, ub in zip(subs, var.dims):
+            if i > ub:
+                raise ProtocolError(P.NO_PARAM, command, f"{name}: subscript {i} beyond {ub}")
+            flat = flat * (ub + 1) + i
+        return var, flat
+
+    def cmd_getvariable(self, conn, req):
+        if not req.params or not req.params[0]:
+            raise ProtocolError(P.BAD_FORMAT, req.command, "variable name missing")
+        var, index = self._variable(req.params[0], req.command)
+        if len(req.params) >= 2 and req.params[1]:
+            typ = req.params[1].strip().lower()
+            if typ not in GET_TYPES:
+                raise ProtocolError(P.BAD_FORMAT, req.command, f"unknown type {typ}")
+            if typ != var.type:
+                raise ProtocolError(P.NO_PARAM, req.command, f"the variable is {var.type}, not {typ}")
+        if var.dims is None:
+            if index is not None or len(req.params) > 2:
+                raise ProtocolError(P.NO_PARAM, req.command, "not an array")
+            return reply_ok(req.command, _text(var.value))
+        if index is None:
+            raise ProtocolError(P.NO_PARAM, req.command, "an array needs an element: name(i)")
+        if len(req.params) < 3 or not req.params[2]:
+            raise ProtocolError(P.BAD_COUNT, req.command, "count missing")
+        count = P.parse_int(req.params[2], req.command, low=1, high=100, range_code=P.BAD_COUNT) \
+            if req.params[2].strip().lstrip("+-").isdigit() else None
+        if count is None:
+            raise ProtocolError(P.BAD_COUNT, req.command, "count is not a number")
+        if index + count > len(var.value):
+            raise ProtocolError(P.NO_PARAM, req.command, "count runs past the end of the array")
+        return reply_ok(req.command, *(_text(v) for v in var.value[index:index + count]))
+
+    def cmd_setvariable(self, conn, req):
+        if len(req.params) != 2 or not req.params[0]:
+            raise ProtocolError(P.BAD_FORMAT, req.command, "usage: $SetVariable,name,value")
+        var, index = self._variable(req.params[0], req.command)
+        if var.const:
+            raise ProtocolError(P.NO_PARAM, req.command, "a constant cannot be set")
+        if var.dims is not None and index is None:
+            raise ProtocolError(P.NO_PARAM, req.command, "an array needs an element: name(i)")
+        from .variables import parse_value
+
+        try:
+            value = V.coerce(var.type, parse_value(req.params[1], var.type, req.command))
+        except SpelError as e:  # out of the type's range
+            raise ProtocolError(P.BAD_FORMAT, req.command, e.message) from None
+        if index is None:
+            var.value = value
+        else:
+            var.value[index] = value
+        self._poke()
+        return reply_ok(req.command)
+
+    # -- status, alarms -------------------------------------------------------------------------------------
+    def cmd_getstatus(self, conn, req):
+        return P.status_reply(self.flags(), self.error_code)
+
+    def cmd_getalm(self, conn, req):
+        return reply_ok(req.command, 0)  # the emulator has no maintenance alarms
+
+    def cmd_resetalm(self, conn, req):
+        if req.params and req.params[0]:
+            P.parse_int(req.params[0], req.command, low=0)
+        return reply_ok(req.command)
+
+    def cmd_abort(self, conn, req):
+        if self.executing:
+            self._abort = True
+            self.console.task.quit = True
+        return reply_ok(req.command)
+
+    # -- Execute and Home: long, outside the lock -----------------------------------------------------------
+    def _busy_command(self, req: Request) -> str:
+        if req.command == "Execute":
+            raw = req.raw.strip()
+            if len(raw) < 2 or raw[0] != '"' or raw[-1] != '"':
+                raise ProtocolError(P.BAD_FORMAT, "Execute", 'usage: $Execute,"statement"')
+            text = raw[1:-1]
+        else:
+            self._robot_param(req)
+            text = self._home_statement()
+        with self.lock:
+            if self.executing:
+                raise ProtocolError(P.EXECUTING, req.command)
+            if self.running:
+                raise ProtocolError(P.NOT_READY, req.command, "a program is running")
+            self.executing = True
+            self._abort = False
+            self.console.task.quit = False
+        try:
+            output = self._console(text)
+        except TaskQuit:
+            raise ProtocolError(ABORTED, req.command, "aborted") from None
+        except SpelError as e:
+            if not isinstance(e, SpelSyntaxError) and not 3000 <= e.number < 4000:
+                self.error_code = e.number  # a runtime error puts the controller in error, until $Reset
+            raise
+        finally:
+            self.console.task.quit = False
+            with self.lock:
+                self.executing = False
+        if req.command == "Home":
+            return reply_ok("Home")
+        text = output.rstrip("\r\n").replace("\r\n", "\n").replace("\n", " ")
+        return reply_ok("Execute", f'"{text}"') if text else reply_ok("Execute")
+
+    # -- helpers --------------------------------------------------------------------------------------------
+    def _console(self, text: str) -> str:
+        sync_clock(self.console.interp.sched, self.ctl.tick)
+        return self.console.execute(text)
+
+    def _poke(self):
+        run = self.run
+        if run is not None:
+            run.poke()
+
+    @staticmethod
+    def _one(req) -> str:
+        if len(req.params) != 1 or not req.params[0]:
+            raise ProtocolError(P.BAD_FORMAT, req.command, "one parameter expected")
+        return req.params[0]
+
+    @staticmethod
+    def _two(req) -> tuple[str, str]:
+        if len(req.params) != 2 or not all(req.params):
+            raise ProtocolError(P.BAD_FORMAT, req.command, "two parameters expected")
+        return req.params[0], req.params[1]
+
+    def shutdown(self):
+        if self.running:
+            self.run.stop()
+
+
+def _text(v) -> str:
+    return V.format_value(v)

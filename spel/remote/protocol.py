@@ -1,0 +1,141 @@
+"""RC+ Remote Ethernet wire format: parsing request lines and formatting replies (no sockets here).
+
+A request is one ASCII line ``$Command[,param,...]`` ended by CR LF (a bare LF is accepted too). Replies are
+``#Command,0`` or ``#Command,data...`` on success and ``!Command,code`` on error, ``code`` one of the two-digit
+protocol codes below (shared/spel-reference.md §7). Errors raised by SPEL+ itself (``$Execute``, ``$Home``...)
+answer ``!Command,NNNN`` with Epson's four-digit error number (docs/semantics.md, "Remote Ethernet").
+
+Command names match without case; replies use the canonical spelling of :data:`COMMANDS`.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+#: protocol error codes (User's Guide, "Remote Control", error response)
+NO_DOLLAR = 10  # line does not start with $
+UNKNOWN = 11  # unknown command, or not logged in
+BAD_FORMAT = 12  # wrong format / parameters
+BAD_PASSWORD = 13  # Login with a wrong password
+BAD_COUNT = 14  # count to acquire outside 1-100, missing, or a string
+NO_PARAM = 15  # parameter does not exist, wrong dimension, element out of range
+TIMEOUT = 19  # request timed out
+NOT_READY = 20  # controller not ready
+EXECUTING = 21  # refused because $Execute is running
+SYSTEM = 99  # system or communication error
+
+COMMANDS = [
+    "Login", "Logout", "Start", "Stop", "Pause", "Continue", "Reset", "SetMotorsOn", "SetMotorsOff",
+    "SetCurRobot", "GetCurRobot", "Home", "GetIO", "SetIO", "GetIOByte", "SetIOByte", "GetIOWord", "SetIOWord",
+    "GetMemIO", "SetMemIO", "GetMemIOByte", "SetMemIOByte", "GetMemIOWord", "SetMemIOWord", "GetVariable",
+    "SetVariable", "GetStatus", "Execute", "Abort", "GetAlm", "ResetAlm",
+]
+CANONICAL = {c.lower(): c for c in COMMANDS}
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,31}$")
+
+
+class ProtocolError(Exception):
+    """A request refused with a two-digit protocol code (or a four-digit SPEL+ error number)."""
+
+    def __init__(self, code: int, command: str = "", detail: str = ""):
+        self.code = code
+        self.command = command
+        self.detail = detail
+        super().__init__(f"!{command},{code} {detail}".strip())
+
+
+@dataclass
+class Request:
+    command: str  # canonical name
+    params: list[str] = field(default_factory=list)
+    raw: str = ""  # the parameter text after the first comma, unsplit (used by Execute)
+
+
+def reply_ok(command: str, *data) -> str:
+    """``#command,data...`` (``#command,0`` when there is no data)."""
+    items = [str(d) for d in data] or ["0"]
+    return f"#{command}," + ",".join(items)
+
+
+def reply_error(command: str, code: int) -> str:
+    return f"!{command},{code}"
+
+
+def split_params(text: str) -> list[str]:
+    """Split on commas outside double quotes; each item keeps its quotes and is stripped of blanks."""
+    items, cur, quoted = [], [], False
+    for ch in text:
+        if ch == '"':
+            quoted = not quoted
+            cur.append(ch)
+        elif ch == "," and not quoted:
+            items.append("".join(cur).strip())
+            cur = []
+        else:
+            cur.append(ch)
+    if quoted:
+        raise ProtocolError(BAD_FORMAT, detail="unbalanced quotes")
+    items.append("".join(cur).strip())
+    return items
+
+
+def parse_line(line: str) -> Request:
+    """Parse one request line (without its terminator). Raises :class:`ProtocolError` 10, 11 or 12."""
+    head, sep, rest = line.partition(",")
+    name = head.strip()
+    if not name.startswith("$"):
+        raise ProtocolError(NO_DOLLAR, _printable_name(name), "the line does not start with $")
+    word = name[1:]
+    canonical = CANONICAL.get(word.lower())
+    if canonical is None:
+        raise ProtocolError(UNKNOWN, _printable_name(word), "unknown command")
+    if any(ord(c) < 32 or ord(c) == 127 for c in line):
+        raise ProtocolError(BAD_FORMAT, canonical, "control character in the line")
+    params = split_params(rest) if sep else []
+    return Request(canonical, params, rest if sep else "")
+
+
+def _printable_name(word: str) -> str:
+    """The command name to echo in an error reply: only when it is a plain identifier."""
+    word = word.lstrip("$")
+    return word if _NAME.match(word) else ""
+
+
+def unquote(text: str) -> str:
+    """``"abc"`` -> ``abc``; a text without surrounding quotes is returned unchanged."""
+    if len(text) >= 2 and text[0] == '"' and text[-1] == '"':
+        return text[1:-1]
+    return text
+
+
+def parse_int(text: str, command: str, *, low: int | None = None, high: int | None = None,
+              hex_: bool = False, range_code: int = NO_PARAM) -> int:
+    """An integer parameter: decimal (or hex with ``hex_``, also ``&H`` prefixed); 12 if malformed,
+    ``range_code`` (15) if outside [low, high]."""
+    t = text.strip()
+    try:
+        if hex_:
+            t = t[2:] if t[:2].lower() in ("&h", "0x") else t
+            if not re.fullmatch(r"[0-9A-Fa-f]{1,8}", t):
+                raise ValueError(t)
+            value = int(t, 16)
+        else:
+            if not re.fullmatch(r"[+-]?\d{1,10}", t):
+                raise ValueError(t)
+            value = int(t)
+    except ValueError:
+        raise ProtocolError(BAD_FORMAT, command, f"not an integer: {text!r}") from None
+    if (low is not None and value < low) or (high is not None and value > high):
+        raise ProtocolError(range_code, command, f"{value} out of range")
+    return value
+
+
+def status_reply(flags: dict[str, bool], code: int) -> str:
+    """``#GetStatus,aaaaaaaaaaa,bbbb``: the 11 flags of :data:`STATUS_FLAGS`, then the error code (4 digits)."""
+    bits = "".join("1" if flags.get(f) else "0" for f in STATUS_FLAGS)
+    return reply_ok("GetStatus", bits, f"{code:04d}"[-4:])
+
+
+#: GetStatus flags, left to right (User's Guide)
+STATUS_FLAGS = ["Test", "Teach", "Auto", "Warning", "SError", "Safeguard", "EStop", "Error", "Paused", "Running",
+                "Ready"]

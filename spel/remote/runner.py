@@ -1,0 +1,170 @@
+"""One program run started by ``$Start``: an interpreter in a worker thread, stoppable and pausable.
+
+The run shares the server's controller (robot, points, I/O); its clock continues the controller's (tick
+``ctl.tick``), so a program started after some ``$Execute`` motions records after them.
+
+Unlike ``spel run``, a program here lives in a cell: a task that waits for an input or a memory bit
+(``Wait MemSw(1)``) waits for the host to set it over the network, instead of ending the run with 2280.
+A *heartbeat* task (number :data:`HEARTBEAT_TASK`, the highest, so it always runs last in a tick) keeps the
+scheduler alive: when every program task waits on a condition with no timeout, it blocks in wall time until
+the host changes something (:meth:`ProgramRun.poke`), then lets the conditions be tested again. Without
+``--realtime`` that wait takes no simulated time (the host is taken to answer at once); with it, simulated
+time follows the wall clock. The heartbeat never runs ahead of a program task, so it does not change a
+program's cycle time (docs/semantics.md, "Remote Ethernet").
+
+Stop sets ``quit`` on every task and wakes them; Pause blocks every task before its next statement (the
+tracer hook), so a motion under way finishes first.
+"""
+from __future__ import annotations
+
+import io
+import threading
+import time
+
+from ..errors import SpelError
+from ..interp.control import TaskQuit
+from ..interp.interpreter import Interpreter
+from ..interp.scheduler import NEVER
+
+HEARTBEAT_TASK = 80
+POLL_S = 0.05  # wall-clock granularity of the waits that must notice Stop
+
+
+def sync_clock(sched, tick: int):
+    """Move a scheduler's clock to ``tick`` (never back) and re-anchor its wall-clock pacing there."""
+    if tick > sched.tick:
+        sched.tick = tick
+    sched._wall0 = time.monotonic() - sched.tick * sched.dt
+
+
+class ProgramRun:
+    def __init__(self, program, controller, function: str, *, out=None, realtime: bool = False,
+                 base_dir=None, on_end=None):
+        self.function = function
+        self.ctl = controller
+        self.interp = Interpreter(program, controller, out=out, inp=io.StringIO(""), realtime=realtime)
+        if base_dir is not None:
+            self.interp.base_dir = base_dir
+        self.interp.tracer = self
+        self.realtime = realtime
+        self.error: SpelError | None = None
+        self.done = threading.Event()
+        self.stopped = False
+        self._paused = False
+        self._pause_t0 = 0.0
+        self._resume = threading.Event()
+        self._resume.set()
+        self._poke = threading.Event()
+        self._on_end = on_end
+        self._thread: threading.Thread | None = None
+
+    # -- life cycle -----------------------------------------------------------------------------------------
+    def start(self):
+        sync_clock(self.interp.sched, self.ctl.tick)
+        self.interp.sched.spawn(HEARTBEAT_TASK, "<heartbeat>", self._heartbeat)
+        old = threading.stack_size()
+        threading.stack_size(256 * 1024 * 1024)
+        try:
+            self._thread = threading.Thread(target=self._main, name="spel-remote-main", daemon=True)
+            self._thread.start()
+        finally:
+            threading.stack_size(old)
+
+    def _main(self):
+        try:
+            self.interp.run(self.function)
+        except SpelError as e:
+            if not self.stopped:
+                self.error = e
+        except TaskQuit:
+            pass
+        finally:
+            self.done.set()
+            if self._on_end is not None:
+                self._on_end(self)
+
+    @property
+    def running(self) -> bool:
+        return not self.done.is_set()
+
+    @property
+    def paused(self) -> bool:
+        return self._paused and self.running
+
+    def pause(self):
+        if not self._paused:
+            self._paused = True
+            self._pause_t0 = time.monotonic()
+            self._resume.clear()
+
+    def resume(self):
+        if self._paused:
+            self._paused = False
+            # the paused wall time is not simulated time: shift the pacing anchor by it
+            self.interp.sched._wall0 += time.monotonic() - self._pause_t0
+            self._resume.set()
+
+    def poke(self):
+        """The host changed something a waiting task may be waiting for (I/O, memory I/O, a variable)."""
+        self._poke.set()
+
+    def stop(self, wait_s: float = 5.0) -> bool:
+        """Quit every task; returns True when the run has ended (it has, unless a statement hangs)."""
+        self.stopped = True
+        sched = self.interp.sched
+        for t in list(sched.tasks.values()):
+            t.quit = True
+        self._resume.set()
+        self._poke.set()
+        for t in list(sched.tasks.values()):
+            if t.state != "done":
+                t.go.set()
+        deadline = time.monotonic() + wait_s
+        while not self.done.wait(POLL_S):
+            if all(t.state == "done" for t in list(sched.tasks.values())):
+                sched._idle.set()  # every task is gone: let a main task waiting in finish_main return
+            if time.monotonic() > deadline:
+                return False
+        return True
+
+    # -- tracer hooks (called by the interpreter before each statement) -------------------------------------
+    def on_line(self, task, frame, stmt):
+        while not self._resume.wait(POLL_S):
+            if task.quit:
+                break
+        if task.quit:
+            raise TaskQuit()
+
+    def on_call(self, task, frame):
+        pass
+
+    def on_return(self, task, frame):
+        pass
+
+    def on_error(self, task, frame, stmt, error):
+        pass
+
+    # -- the heartbeat task ---------------------------------------------------------------------------------
+    def _heartbeat(self, me):
+        sched = self.interp.sched
+        while True:
+            if me.quit:
+                raise TaskQuit()
+            others = [t for t in list(sched.tasks.values()) if t is not me and t.state != "done"]
+            if not others:
+                return
+            wakes = [t.wake for t in others if t.state == "waiting" and t.wake != NEVER]
+            if any(t.state == "ready" for t in others):
+                sched.sleep(0)
+            elif wakes:
+                sched.sleep_until(int(min(wakes)))
+            else:  # every task waits for a condition only the host can change
+                t0_wall, t0_tick = time.monotonic(), sched.tick
+                while not self._poke.wait(POLL_S):
+                    if me.quit:
+                        raise TaskQuit()
+                self._poke.clear()
+                if self.realtime:
+                    sched.sleep_until(t0_tick + max(int((time.monotonic() - t0_wall) / sched.dt), 0))
+                else:
+                    sched.sleep(0)

@@ -1,0 +1,191 @@
+"""The asyncio TCP transport of the Remote Ethernet server: framing, limits, timeouts; no protocol logic.
+
+Each connection reads CR LF (or LF) framed lines, at most :data:`MAX_LINE` bytes; requests of one connection are
+answered in order, each in a worker thread (:meth:`RemoteController.handle` may take as long as a motion), so
+the event loop always keeps serving the other connections. Robustness rules (docs/semantics.md, "Remote
+Ethernet"):
+
+* a line longer than ``max_line`` is answered ``!,99`` once and its bytes are discarded up to the next LF;
+* a line that is not UTF-8 is answered ``!,10`` (no ``$``) or ``!,12``; empty lines are ignored;
+* a connection idle for ``idle_timeout`` seconds (0 = never) is closed, as is any beyond ``max_clients``;
+* a client that disconnects mid-command does not cancel the command: it completes, its reply is dropped.
+"""
+from __future__ import annotations
+
+import asyncio
+import logging
+import threading
+from concurrent.futures import ThreadPoolExecutor
+
+from . import protocol as P
+from .controller import Connection, RemoteController
+
+log = logging.getLogger("spel.remote")
+
+MAX_LINE = 16 * 1024  # bytes per request line (an $Execute statement is one line)
+READ_CHUNK = 64 * 1024
+DEFAULT_PORT = 5000
+TERMINATOR = b"\r\n"
+
+
+class RemoteServer:
+    def __init__(self, controller: RemoteController, host: str = "127.0.0.1", port: int = DEFAULT_PORT, *,
+                 idle_timeout: float = 0.0, max_line: int = MAX_LINE, max_clients: int = 64):
+        self.controller = controller
+        self.host = host
+        self.port = port
+        self.idle_timeout = idle_timeout
+        self.max_line = max_line
+        self.max_clients = max_clients
+        self.clients = 0
+        self.pool = ThreadPoolExecutor(max_workers=max_clients + 4, thread_name_prefix="spel-remote")
+        self._server: asyncio.AbstractServer | None = None
+
+    async def start(self):
+        self._server = await asyncio.start_server(self._client, self.host, self.port)
+        self.port = self._server.sockets[0].getsockname()[1]
+        log.info("listening on %s:%d", self.host, self.port)
+
+    async def serve_forever(self):
+        if self._server is None:
+            await self.start()
+        async with self._server:
+            await self._server.serve_forever()
+
+    def close(self):
+        if self._server is not None:
+            self._server.close()
+        self.controller.shutdown()
+        self.pool.shutdown(wait=False, cancel_futures=True)
+
+    # -- one connection -------------------------------------------------------------------------------------
+    async def _client(self, reader: asyncio.StreamReader, writer: asyncio.StreamWriter):
+        peer = writer.get_extra_info("peername")
+        name = f"{peer[0]}:{peer[1]}" if isinstance(peer, tuple) else str(peer)
+        if self.clients >= self.max_clients:
+            log.warning("%s: refused, %d clients already connected", name, self.clients)
+            writer.close()
+            return
+        self.clients += 1
+        conn = Connection(name)
+        log.info("%s: connected", name)
+        try:
+            await self._serve(conn, reader, writer)
+        except (ConnectionError, OSError) as exc:
+            log.info("%s: connection lost (%s)", name, exc.__class__.__name__)
+        finally:
+            self.clients -= 1
+            log.info("%s: closed", name)
+            writer.close()
+            try:
+                await writer.wait_closed()
+            except (ConnectionError, OSError):
+                pass
+
+    async def _serve(self, conn: Connection, reader, writer):
+        buf = bytearray()
+        discarding = False  # inside an oversized line, until its LF
+        timeout = self.idle_timeout or None
+        while True:
+            try:
+                chunk = await asyncio.wait_for(reader.read(READ_CHUNK), timeout)
+            except asyncio.TimeoutError:
+                log.info("%s: idle for %g s, closing", conn.peer, self.idle_timeout)
+                return
+            if not chunk:
+                return
+            buf += chunk
+            while True:
+                i = buf.find(b"\n")
+                if i < 0:
+                    if len(buf) > self.max_line:
+                        if not discarding:
+                            log.warning("%s: line longer than %d bytes", conn.peer, self.max_line)
+                            await self._send(writer, P.reply_error("", P.SYSTEM))
+                            discarding = True
+                        buf.clear()
+                    break
+                line = bytes(buf[:i])
+                del buf[:i + 1]
+                if discarding or len(line) > self.max_line:
+                    if not discarding:
+                        await self._send(writer, P.reply_error("", P.SYSTEM))
+                    discarding = False
+                    continue
+                reply = await self._answer(conn, line.rstrip(b"\r"))
+                if reply is not None:
+                    await self._send(writer, reply)
+
+    async def _answer(self, conn: Connection, line: bytes) -> str | None:
+        if not line.strip():
+            return None
+        try:
+            text = line.decode("utf-8")
+        except UnicodeDecodeError:
+            return P.reply_error("", P.BAD_FORMAT if line.startswith(b"$") else P.NO_DOLLAR)
+        loop = asyncio.get_running_loop()
+        reply = await loop.run_in_executor(self.pool, self.controller.handle, conn, text)
+        log.debug("%s: %s -> %s", conn.peer, text[:200], reply)
+        return reply
+
+    @staticmethod
+    async def _send(writer, reply: str):
+        writer.write(reply.encode("utf-8", "replace") + TERMINATOR)
+        await writer.drain()
+
+
+class ServerThread:
+    """A :class:`RemoteServer` on its own event loop in a daemon thread (tests, embedding).
+
+    ``with ServerThread(controller, port=0) as srv: ... srv.port``; leaving the block stops it.
+    """
+
+    def __init__(self, controller: RemoteController, host: str = "127.0.0.1", port: int = 0, **options):
+        self.server = RemoteServer(controller, host, port, **options)
+        self.loop = asyncio.new_event_loop()
+        self._ready = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="spel-remote-loop", daemon=True)
+        self._error: BaseException | None = None
+
+    @property
+    def port(self) -> int:
+        return self.server.port
+
+    def _run(self):
+        asyncio.set_event_loop(self.loop)
+        try:
+            self.loop.run_until_complete(self.server.start())
+        except BaseException as exc:  # noqa: BLE001 - handed to start()
+            self._error = exc
+            self._ready.set()
+            return
+        self._ready.set()
+        try:
+            self.loop.run_forever()
+        finally:
+            self.loop.run_until_complete(self.loop.shutdown_asyncgens())
+            self.loop.close()
+
+    def start(self):
+        self._thread.start()
+        self._ready.wait(10)
+        if self._error is not None:
+            raise self._error
+        return self
+
+    def stop(self):
+        def _close():
+            self.server.close()
+            for task in asyncio.all_tasks(self.loop):
+                task.cancel()
+            self.loop.call_soon(self.loop.stop)
+
+        if self.loop.is_running():
+            self.loop.call_soon_threadsafe(_close)
+        self._thread.join(10)
+
+    def __enter__(self):
+        return self.start()
+
+    def __exit__(self, *exc):
+        self.stop()
