@@ -14,6 +14,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from ..errors import Span, SpelError, SpelSyntaxError
 from . import ast as A
 from .blocks import fold_module
+from .lexer import install as install_fast_lexer
 from .preprocess import Preprocessed, Preprocessor
 from .to_ast import ToAst
 
@@ -38,6 +39,7 @@ def _parser() -> Lark:
     if _PARSER is None:
         _PARSER = Lark(grammar_text(), parser="lalr", lexer="contextual", maybe_placeholders=True,
                        transformer=_TRANSFORMER, cache=False)
+        install_fast_lexer(_PARSER)
     return _PARSER
 
 

@@ -79,6 +79,7 @@ class Preprocessor:
         self.macros: dict[str, Macro] = {}
         for k, v in (defines or {}).items():
             self.macros[k.lower()] = Macro(k, None, v)
+        self._macro_rx: re.Pattern | None = None  # names of the macros, rebuilt after #define/#undef
         self.out: list[str] = []
         self.origins: list[tuple[str, int]] = []
         self.includes: list[str] = []
@@ -123,6 +124,7 @@ class Preprocessor:
                     self._define(rest, span)
                 elif word == "undef":
                     self.macros.pop(rest.split()[0].lower() if rest.split() else "", None)
+                    self._macro_rx = None
                 elif word == "include":
                     self._emit("", file, lineno)
                     self._include(rest, base, span, stack)
@@ -131,10 +133,21 @@ class Preprocessor:
                     raise SpelSyntaxError(f"unknown preprocessor directive #{m.group(1)}", span, number=3000)
                 self._emit("", file, lineno)
                 continue
-            self._emit(self._expand(raw, span) if all(active) and self.macros else (raw if all(active) else ""),
-                       file, lineno)
+            if not all(active):
+                raw = ""
+            elif self.macros and self._mentions_macro(raw):
+                raw = self._expand(raw, span)
+            self._emit(raw, file, lineno)
         if active:
             raise SpelSyntaxError("#ifdef without #endif", Span(file, lineno if text else 1, 1), number=3000)
+
+    def _mentions_macro(self, line: str) -> bool:
+        """A quick test before the token-by-token expansion: does any macro name occur in the line?"""
+        rx = self._macro_rx
+        if rx is None:
+            names = sorted((re.escape(m.name) for m in self.macros.values()), key=len, reverse=True)
+            rx = self._macro_rx = re.compile(r"(?<![\w$])(?:" + "|".join(names) + r")(?![\w$])", re.I)
+        return rx.search(line) is not None
 
     def _emit(self, line: str, file: str, lineno: int):
         self.out.append(line)
@@ -148,6 +161,7 @@ class Preprocessor:
         body = re.sub(r"\s*'.*$", "", body)  # a comment after the value is not part of it
         plist = [p.strip().lower() for p in params.split(",") if p.strip()] if has_params else None
         self.macros[name.lower()] = Macro(name, plist, body)
+        self._macro_rx = None
 
     def _include(self, rest: str, base: Path, span: Span, stack: list[str]):
         m = re.match(r'^["<]([^">]+)[">]', rest)

@@ -63,8 +63,6 @@ class ToAst(Transformer):
                 out.append(item)
         return out
 
-    def stmt_seq(self, c):
-        return [s for s in c if s is not None]
 
     # -- functions and declarations ---------------------------------------------------------------------------
     def function_stmt(self, c):
@@ -366,26 +364,74 @@ class ToAst(Transformer):
     def call(self, c):
         return A.Call(self._span_of_token(c[0]), str(c[0]), list(c[1]) if c[1] is not None else [])
 
-    def binop(self, c):
-        return A.BinOp(c[0].span, c[1].value.lower(), c[0], c[2])
+    def expr(self, c):
+        if len(c) == 1:
+            return c[0]
+        return _Climber(c, self._span_of_token).parse()
 
-    def eq(self, c):
-        return A.BinOp(c[0].span, "=", c[0], c[1])
-
-    def unop(self, c):
-        return A.UnOp(self._span_of_token(c[0]), c[0].value.lower(), c[1])
-
-    def power_op(self, c):
-        return A.BinOp(c[0].span, "^", c[0], c[1])
+    def _operand_token(self, c):
+        """The right side of ``:`` or ``@``: a name, a number or ``Axis(e)``."""
+        tok = c[1]
+        sp = self._span_of_token(tok)
+        if tok.type == "CALL_NAME":
+            return A.Call(sp, str(tok), list(c[2]) if len(c) > 2 and c[2] is not None else [])
+        if tok.type == "NUMBER":
+            return self.number([tok])
+        return A.Name(sp, str(tok))
 
     def colon(self, c):
-        return A.Colon(c[0].span, c[0], c[1])
+        return A.Colon(c[0].span, c[0], self._operand_token(c))
 
     def at_local(self, c):
-        return A.AtLocal(c[0].span, c[0], c[1])
+        return A.AtLocal(c[0].span, c[0], self._operand_token(c))
 
     def paren_list(self, c):
         return A.ParenList(c[0].span, list(c))
 
     def port(self, c):
         return A.Port(c[0].span, c[0])
+
+
+# ---- precedence climbing over the flat ``expr`` sequence ------------------------------------------------------
+#: binary operator -> (precedence, right associative); higher binds tighter
+_BINARY = {"or": (1, False), "xor": (1, False), "and": (2, False),
+           "=": (4, False), "<>": (4, False), "><": (4, False), "<": (4, False), ">": (4, False), "<=": (4, False),
+           ">=": (4, False), "=<": (4, False), "=>": (4, False),
+           "+": (5, False), "-": (5, False), "*": (6, False), "/": (6, False), "mod": (6, False), "mask": (6, False),
+           "^": (8, True)}
+#: prefix operator -> precedence of its operand (Not takes a comparison, - and + take a power)
+_PREFIX_OPERAND = {"not": 4, "-": 8, "+": 8}
+
+
+class _Climber:
+    """Builds BinOp/UnOp trees from ``[prefix..., operand, op, prefix..., operand, ...]`` (tokens and nodes)."""
+
+    __slots__ = ("items", "i", "span_of")
+
+    def __init__(self, items, span_of):
+        self.items, self.i, self.span_of = items, 0, span_of
+
+    def parse(self, min_prec: int = 0):
+        left = self.unary()
+        items = self.items
+        while self.i < len(items):
+            op = items[self.i].value.lower()
+            prec, right = _BINARY[op]
+            if prec < min_prec:
+                break
+            self.i += 1
+            rhs = self.parse(prec if right else prec + 1)
+            left = A.BinOp(left.span, op, left, rhs)
+        return left
+
+    def unary(self):
+        item = self.items[self.i]
+        if isinstance(item, Token):
+            self.i += 1
+            op = item.value.lower()
+            operand = self.parse(_PREFIX_OPERAND[op])
+            if op == "-" and isinstance(operand, A.Num):
+                return A.Num(self.span_of(item), -operand.value, operand.is_int)
+            return A.UnOp(self.span_of(item), op, operand)
+        self.i += 1
+        return item
