@@ -45,8 +45,16 @@ def build_controller(args, out=None):
     console.interp.base_dir = base_dir
     if pts is not None:
         console.ctl.load_points(read_pts(pts))
+    _warm_up()
     return RemoteController(console, password=args.password, realtime=args.realtime, program_out=out,
                             base_dir=base_dir)
+
+
+def _warm_up():
+    """Build the statement parser now, not on the first request (it takes about a second)."""
+    from ..syntax.parser import parse_statements
+
+    parse_statements("Print 1\n", "<warm-up>")
 
 
 def serve(args) -> int:

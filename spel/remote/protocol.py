@@ -62,13 +62,17 @@ def reply_error(command: str, code: int) -> str:
 
 
 def split_params(text: str) -> list[str]:
-    """Split on commas outside double quotes; each item keeps its quotes and is stripped of blanks."""
-    items, cur, quoted = [], [], False
+    """Split on commas outside double quotes and parentheses (``arr(1,2)`` is one item); each item keeps its
+    quotes and is stripped of blanks."""
+    items, cur, quoted, depth = [], [], False, 0
     for ch in text:
         if ch == '"':
             quoted = not quoted
             cur.append(ch)
-        elif ch == "," and not quoted:
+        elif ch in "()" and not quoted:
+            depth = max(depth + (1 if ch == "(" else -1), 0)
+            cur.append(ch)
+        elif ch == "," and not quoted and depth == 0:
             items.append("".join(cur).strip())
             cur = []
         else:
@@ -91,7 +95,10 @@ def parse_line(line: str) -> Request:
         raise ProtocolError(UNKNOWN, _printable_name(word), "unknown command")
     if any(ord(c) < 32 or ord(c) == 127 for c in line):
         raise ProtocolError(BAD_FORMAT, canonical, "control character in the line")
-    params = split_params(rest) if sep else []
+    try:
+        params = split_params(rest) if sep else []
+    except ProtocolError as e:
+        raise ProtocolError(e.code, canonical, e.detail) from None
     return Request(canonical, params, rest if sep else "")
 
 

@@ -1,0 +1,485 @@
+"""Remote Ethernet over real sockets (127.0.0.1, ephemeral ports): login, every command, error codes, load,
+garbage, disconnects. Expected replies come from the protocol's definition (shared/spel-reference.md §7) and
+from the test programs' own arithmetic, not from the server's output."""
+from __future__ import annotations
+
+import socket
+import threading
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from spel.frontends.serve import build_controller
+from spel.remote.protocol import STATUS_FLAGS
+from spel.remote.server import ServerThread
+
+PROJECT = """\
+Global Integer count, n, finished
+Global Real r
+Global String s$
+Global Integer arr(5)
+Global Boolean flag
+Global Integer grid(2, 3)
+
+Function main
+  Motor On
+  count = 0
+  Do
+    Wait MemSw(1) = On
+    MemOff 1
+    count = count + 1
+    arr(count) = count * 10
+    If count >= 3 Then Exit Do
+  Loop
+  s$ = "done"
+Fend
+
+Function main1
+  n = 11
+Fend
+
+Function main7
+  Motor On
+  Go XY(300, 0, 400, 0, -90, -90)
+  Go XY(300, 150, 400, 0, -90, -90)
+Fend
+
+Function main8
+  Motor On
+  Power High
+  Speed 100
+  Accel 100, 100
+  Go XY(300, 0, 400, 0, -90, -90)
+Fend
+
+Function slow
+  Integer i
+  finished = 0
+  For i = 1 To 40
+    Wait 0.01
+  Next
+  finished = 1
+Fend
+"""
+
+SOCKET_TIMEOUT = 10.0  # s; every read is bounded by it, so a broken server fails a test instead of hanging it
+
+
+class Client:
+    """A line client: ``q(line)`` sends one request and returns its reply line (without CR LF)."""
+
+    def __init__(self, port: int, login: str | None = None):
+        self.sock = socket.create_connection(("127.0.0.1", port), timeout=SOCKET_TIMEOUT)
+        self.file = self.sock.makefile("rb")
+        if login is not None:
+            assert self.q(f"$Login,{login}" if login else "$Login") == "#Login,0"
+
+    def send(self, data: bytes):
+        self.sock.sendall(data)
+
+    def line(self) -> str:
+        raw = self.file.readline()
+        assert raw.endswith(b"\r\n"), f"reply not CR LF terminated: {raw!r}"
+        return raw[:-2].decode()
+
+    def q(self, line: str) -> str:
+        self.send(line.encode() + b"\r\n")
+        return self.line()
+
+    def status(self) -> dict[str, bool]:
+        reply = self.q("$GetStatus")
+        head, bits, code = reply.split(",")
+        assert head == "#GetStatus" and len(bits) == 11 and len(code) == 4
+        return dict(zip(STATUS_FLAGS, (b == "1" for b in bits))) | {"code": int(code)}
+
+    def close(self):
+        self.file.close()
+        self.sock.close()
+
+
+def wait_for(pred, tries: int = 500):
+    """Poll ``pred`` up to ``tries`` times (each poll is one round trip); True when it held."""
+    for _ in range(tries):
+        if pred():
+            return True
+        threading.Event().wait(0.005)
+    return False
+
+
+@pytest.fixture
+def project(tmp_path):
+    prg = tmp_path / "cell.prg"
+    prg.write_text(PROJECT)
+    return prg
+
+
+def make_server(project, password="", realtime=False, **options):
+    args = SimpleNamespace(project=str(project), points=None, robot="cx4", dt=0.001, trace=None,
+                           password=password, realtime=realtime)
+    rc = build_controller(args, out=open("/dev/null", "w"))
+    return rc, ServerThread(rc, port=0, **options)
+
+
+@pytest.fixture
+def server(project):
+    rc, srv = make_server(project, password="secret")
+    with srv:
+        yield rc, srv
+
+
+@pytest.fixture
+def client(server):
+    c = Client(server[1].port, login="secret")
+    yield c
+    c.close()
+
+
+# ---- login and framing ----------------------------------------------------------------------------------------
+def test_login_rules(server):
+    rc, srv = server
+    a = Client(srv.port)
+    assert a.q("$GetStatus") == "!GetStatus,11"  # not logged in
+    assert a.q("$Execute,\"Print 1\"") == "!Execute,11"
+    assert a.q("$Login,wrong") == "!Login,13"
+    assert a.q("$Login") == "!Login,13"
+    assert a.q("$GetIO,0") == "!GetIO,11"
+    assert a.q("$Login,secret") == "#Login,0"
+    assert a.q("$GetCurRobot") == "#GetCurRobot,1"
+    b = Client(srv.port)  # the login belongs to the connection
+    assert b.q("$GetCurRobot") == "!GetCurRobot,11"
+    assert a.q("$Logout") == "#Logout,0"
+    assert a.q("$GetCurRobot") == "!GetCurRobot,11"
+    a.close(), b.close()
+
+
+def test_no_password_accepts_any_login(project):
+    rc, srv = make_server(project, password="")
+    with srv:
+        c = Client(srv.port)
+        assert c.q("$Login") == "#Login,0"
+        assert c.q("$Login,anything") == "#Login,0"
+        c.close()
+
+
+def test_framing_and_format_errors(client):
+    assert client.q("Login,secret") == "!Login,10"  # no $
+    assert client.q("hello") == "!hello,10"
+    assert client.q("$Fly,1") == "!Fly,11"  # unknown command
+    assert client.q("$getcurrobot") == "#GetCurRobot,1"  # names match without case
+    client.send(b"$GetCurRobot\n")  # a bare LF frames a line too
+    assert client.line() == "#GetCurRobot,1"
+    client.send(b"\r\n\r\n$GetAlm\r\n$GetCurRobot\r\n")  # empty lines ignored; pipelined lines in order
+    assert client.line() == "#GetAlm,0"
+    assert client.line() == "#GetCurRobot,1"
+    assert client.q('$Execute,"Print 1') == "!Execute,12"  # unbalanced quote
+    assert client.q("$SetIO,1") == "!SetIO,12"
+
+
+def test_binary_and_control_characters(client):
+    client.send(b"\xff\xfe\x00garbage\r\n")
+    assert client.line() == "!,10"
+    client.send(b"$GetStatus\xff\r\n")
+    assert client.line() == "!,12"
+    client.send(b"$GetIO,1\x00\r\n")
+    assert client.line() == "!GetIO,12"
+    assert client.q("$GetCurRobot") == "#GetCurRobot,1"  # the connection still works
+
+
+def test_one_mebibyte_garbage_line(server, client):
+    rc, srv = server
+    junk = bytes(b for b in range(256) if b not in (10, 13)) * (1024 * 1024 // 254 + 1)
+    assert len(junk) >= 1024 * 1024
+    client.send(junk + b"\r\n")
+    assert client.line() == "!,99"  # answered once, the rest of the line discarded
+    assert client.q("$GetCurRobot") == "#GetCurRobot,1"
+    other = Client(srv.port, login="secret")  # the server is unharmed
+    assert other.q("$GetAlm") == "#GetAlm,0"
+    other.close()
+
+
+def test_idle_timeout_closes_the_connection(project):
+    rc, srv = make_server(project, idle_timeout=0.2)
+    with srv:
+        c = Client(srv.port)
+        assert c.sock.recv(100) == b""  # closed by the server (bounded by the socket timeout)
+        d = Client(srv.port, login="")
+        assert d.q("$GetAlm") == "#GetAlm,0"
+        d.close()
+
+
+# ---- status, robot, alarms ------------------------------------------------------------------------------------
+def test_initial_status(client):
+    st = client.status()
+    assert st["Auto"] and st["Ready"]
+    assert not any(st[f] for f in ("Test", "Teach", "Warning", "SError", "Safeguard", "EStop", "Error", "Paused",
+                                   "Running"))
+    assert st["code"] == 0
+    assert client.q("$GetStatus") == "#GetStatus,00100000001,0000"
+
+
+def test_motors_robot_and_alarms(client, server):
+    rc, _ = server
+    assert client.q("$SetMotorsOn,0") == "#SetMotorsOn,0"  # 0 = all robots
+    assert rc.ctl.motor is True
+    assert client.q('$Execute,"Print Motor"') == '#Execute,"1"'
+    assert client.q("$SetMotorsOff,1") == "#SetMotorsOff,0"
+    assert rc.ctl.motor is False
+    assert client.q("$SetMotorsOn,2") == "!SetMotorsOn,15"  # no robot 2
+    assert client.q("$SetMotorsOn") == "!SetMotorsOn,12"
+    assert client.q("$SetMotorsOn,x") == "!SetMotorsOn,12"
+    assert client.q("$SetCurRobot,1") == "#SetCurRobot,0"
+    assert client.q("$SetCurRobot,2") == "!SetCurRobot,15"
+    assert client.q("$GetCurRobot") == "#GetCurRobot,1"
+    assert client.q("$GetAlm") == "#GetAlm,0"
+    assert client.q("$ResetAlm,1") == "#ResetAlm,0"
+
+
+def test_home_goes_to_the_home_joints(client, server):
+    rc, _ = server
+    assert client.q("$Home,0") == "!Home,2559"  # motor off: Epson's error number
+    client.q("$SetMotorsOn,0")
+    assert client.q('$Execute,"Go XY(300, 0, 400, 0, -90, -90)"') == "#Execute,0"
+    assert np.abs(rc.ctl.q).max() > 10
+    assert client.q("$Home,0") == "#Home,0"
+    np.testing.assert_allclose(rc.ctl.q, [0, 0, 0, 0, 0, 0], atol=1e-9)  # robots/cx4.toml: home = zeros
+
+
+# ---- I/O ------------------------------------------------------------------------------------------------------
+def test_io_bits_bytes_words(client, server):
+    rc, _ = server
+    assert client.q("$SetIO,3,1") == "#SetIO,0"  # outputs
+    assert client.q('$Execute,"Print Oport(3)"') == '#Execute,"1"'
+    assert client.q("$SetIO,3,0") == "#SetIO,0"
+    assert client.q('$Execute,"Print Oport(3)"') == '#Execute,"0"'
+    rc.ctl.inputs.update({0: 1, 2: 1, 31: 1})  # inputs, as a field device would set them
+    assert client.q("$GetIO,2") == "#GetIO,1"
+    assert client.q("$GetIO,1") == "#GetIO,0"
+    assert client.q("$GetIOByte,0") == "#GetIOByte,05"  # bits 0 and 2
+    assert client.q("$GetIOWord,1") == "#GetIOWord,8000"  # bit 31 = bit 15 of word 1
+    assert client.q("$SetIOByte,1,A5") == "#SetIOByte,0"
+    assert client.q('$Execute,"Print Out(1)"') == '#Execute,"165"'
+    assert client.q("$SetIOWord,0,F00F") == "#SetIOWord,0"  # word 0 = bytes 0 (0F) and 1 (F0)
+    assert client.q('$Execute,"Print Out(0); Print Out(1)"') == '#Execute,"15 240"'
+    for bad, code in [("$SetIO,3,2", 15), ("$SetIO,x,1", 12), ("$SetIO,70000,1", 15), ("$GetIO,-1", 15),
+                      ("$SetIOByte,0,1FF", 15), ("$SetIOByte,0,GG", 12), ("$SetIOWord,0,10000", 15),
+                      ("$GetIO", 12)]:
+        assert client.q(bad) == f"!{bad[1:].split(',')[0]},{code}", bad
+
+
+def test_memory_io(client):
+    assert client.q("$SetMemIO,5,1") == "#SetMemIO,0"
+    assert client.q("$GetMemIO,5") == "#GetMemIO,1"
+    assert client.q('$Execute,"Print MemSw(5)"') == '#Execute,"1"'
+    assert client.q("$SetMemIOByte,1,3C") == "#SetMemIOByte,0"  # 0011 1100: bits 10..13
+    assert [client.q(f"$GetMemIO,{b}") for b in (9, 10, 13, 14)] == ["#GetMemIO,0", "#GetMemIO,1", "#GetMemIO,1",
+                                                                       "#GetMemIO,0"]
+    assert client.q("$GetMemIOByte,1") == "#GetMemIOByte,3C"
+    assert client.q("$SetMemIOWord,1,8001") == "#SetMemIOWord,0"  # bits 16 and 31
+    assert client.q('$Execute,"Print MemSw(16); Print MemSw(31); Print MemSw(17)"') == '#Execute,"1 1 0"'
+    assert client.q("$GetMemIOWord,1") == "#GetMemIOWord,8001"
+    assert client.q("$SetMemIO,5,7") == "!SetMemIO,15"
+
+
+# ---- variables ------------------------------------------------------------------------------------------------
+def test_get_and_set_variables(client):
+    assert client.q("$GetVariable,n") == "#GetVariable,0"
+    assert client.q("$SetVariable,n,42") == "#SetVariable,0"
+    assert client.q("$GetVariable,n,Integer") == "#GetVariable,42"
+    assert client.q('$Execute,"Print n + 1"') == '#Execute,"43"'  # the Command Window sees the same globals
+    assert client.q("$SetVariable,r,2.5") == "#SetVariable,0"
+    assert client.q("$GetVariable,r") == "#GetVariable,2.5"
+    assert client.q('$SetVariable,s$,"hi there"') == "#SetVariable,0"
+    assert client.q("$GetVariable,s$,String") == "#GetVariable,hi there"
+    assert client.q("$SetVariable,flag,True") == "#SetVariable,0"
+    assert client.q('$Execute,"Print flag"') == '#Execute,"True"'
+    assert client.q("$SetVariable,arr(2),7") == "#SetVariable,0"
+    assert client.q("$GetVariable,arr(1),Integer,3") == "#GetVariable,0,7,0"
+    assert client.q("$SetVariable,grid(1,2),5") == "#SetVariable,0"
+    assert client.q("$GetVariable,grid(1,1),Integer,3") == "#GetVariable,0,5,0"  # row-major: (1,1) (1,2) (1,3)
+
+
+@pytest.mark.parametrize("line, code", [
+    ("$GetVariable,arr(0),Integer,0", 14), ("$GetVariable,arr(0),Integer,101", 14),
+    ("$GetVariable,arr(0),Integer,x", 14), ("$GetVariable,arr(0),Integer", 14),
+    ("$GetVariable,arr(4),Integer,3", 15),  # runs past arr(5)
+    ("$GetVariable,arr(9),Integer,1", 15), ("$GetVariable,arr(1,2),Integer,1", 15),
+    ("$GetVariable,nosuch", 15), ("$GetVariable,n,Real", 15), ("$GetVariable,n(1),Integer,1", 15),
+    ("$GetVariable", 12), ("$GetVariable,n,Float", 12),
+    ("$SetVariable,n,abc", 12), ("$SetVariable,n,100000", 12), ("$SetVariable,nosuch,1", 15),
+    ("$SetVariable,arr,1", 15), ("$SetVariable,n", 12),
+])
+def test_variable_error_codes(client, line, code):
+    assert client.q(line) == f"!{line[1:].split(',')[0]},{code}"
+
+
+# ---- Execute --------------------------------------------------------------------------------------------------
+def test_execute(client):
+    assert client.q('$Execute,"Print 1 + 2"') == '#Execute,"3"'
+    assert client.q('$Execute,"P7 = XY(300, 10, 400, 0, -90, -90)"') == "#Execute,0"  # no output
+    assert client.q('$Execute,"Motor On; Go P7; Print Here"') == \
+        '#Execute,"XY(300.000, 10.000, 400.000, 0.000, -90.000, -90.000) /R /A /NF /0"'
+    assert client.q('$Execute,"Print "a,b""') == '#Execute,"a,b"'  # the statement is what lies between the quotes
+    assert client.q('$Execute,"Go ("') == "!Execute,3000"
+    assert client.q("$Execute,Print 1") == "!Execute,12"
+    assert client.q("$Execute") == "!Execute,12"
+
+
+def test_runtime_error_sets_error_state_until_reset(client):
+    client.q("$SetMotorsOn,0")
+    assert client.q('$Execute,"Go XY(2000, 0, 0, 0, 0, 0)"') == "!Execute,4010"
+    st = client.status()
+    assert st["Error"] and st["code"] == 4010 and st["Ready"]
+    assert client.q("$Start,0") == "!Start,20"  # Start needs Error off
+    assert client.q("$SetIO,1,1") == "#SetIO,0"
+    assert client.q("$Reset") == "#Reset,0"
+    st = client.status()
+    assert not st["Error"] and st["code"] == 0
+    assert client.q('$Execute,"Print Oport(1)"') == '#Execute,"0"'  # Reset turns the outputs off
+
+
+# ---- programs -------------------------------------------------------------------------------------------------
+def test_start_runs_main_and_waits_for_the_host(client, server):
+    rc, _ = server
+    assert client.q("$Start,0") == "#Start,0"
+    st = client.status()
+    assert st["Running"] and not st["Ready"]
+    assert client.q("$Start,0") == "!Start,20"  # already running
+    assert client.q('$Execute,"Print 1"') == "!Execute,20"
+    for k in (1, 2, 3):
+        assert client.q("$SetMemIO,1,1") == "#SetMemIO,0"  # the program waits for this bit, then clears it
+        assert wait_for(lambda: client.q("$GetVariable,count") == f"#GetVariable,{k}")
+        if k < 3:
+            assert wait_for(lambda: client.q("$GetMemIO,1") == "#GetMemIO,0")
+    assert wait_for(lambda: client.status()["Ready"])
+    assert client.q("$GetVariable,s$") == "#GetVariable,done"
+    assert client.q("$GetVariable,arr(1),Integer,3") == "#GetVariable,10,20,30"
+
+
+def test_start_numbers_map_to_main_functions(client):
+    assert client.q("$Start,1") == "#Start,0"  # main1
+    assert wait_for(lambda: client.q("$GetVariable,n") == "#GetVariable,11")
+    assert wait_for(lambda: client.status()["Ready"])
+    assert client.q("$Start,2") == "!Start,15"  # no main2 in the project
+    assert client.q("$Start,64") == "!Start,15"
+    assert client.q("$Start,x") == "!Start,12"
+    assert client.q("$Start") == "!Start,12"
+
+
+def test_pause_continue_stop(client):
+    assert client.q("$Pause") == "!Pause,20"  # nothing to pause
+    assert client.q("$Start,0") == "#Start,0"
+    client.q("$SetMemIO,1,1")
+    assert wait_for(lambda: client.q("$GetVariable,count") == "#GetVariable,1")
+    assert client.q("$Pause") == "#Pause,0"
+    st = client.status()
+    assert st["Paused"] and not st["Running"] and not st["Ready"]
+    assert wait_for(lambda: client.q("$GetMemIO,1") == "#GetMemIO,0")
+    client.q("$SetMemIO,1,1")  # the waiting task wakes but is held before its next statement
+    for _ in range(20):
+        assert client.q("$GetVariable,count") == "#GetVariable,1"
+    assert client.q("$Continue") == "#Continue,0"
+    assert wait_for(lambda: client.q("$GetVariable,count") == "#GetVariable,2")
+    assert client.q("$Stop") == "#Stop,0"
+    st = client.status()
+    assert st["Ready"] and not st["Running"] and not st["Paused"] and not st["Error"]
+    client.q("$SetMemIO,1,1")
+    for _ in range(20):
+        assert client.q("$GetVariable,count") == "#GetVariable,2"  # stopped: nothing runs any more
+    assert client.q("$Continue") == "!Continue,20"
+    assert client.q("$Start,0") == "#Start,0"  # a new start resets the globals
+    assert client.q("$GetVariable,count") in ("#GetVariable,0", "#GetVariable,1")
+    assert client.q("$Stop") == "#Stop,0"
+
+
+def test_program_motion_continues_the_clock(client, server):
+    rc, _ = server
+    client.q("$SetMotorsOn,0")
+    client.q('$Execute,"Go XY(300, 0, 400, 0, -90, -90)"')
+    tick0 = rc.ctl.tick
+    assert tick0 > 0
+    assert client.q("$Start,7") == "#Start,0"
+    assert wait_for(lambda: client.status()["Ready"])
+    assert rc.ctl.tick > tick0  # the program's motion is recorded after the Execute's
+    assert client.q('$Execute,"Print Here"') == \
+        '#Execute,"XY(300.000, 150.000, 400.000, 0.000, -90.000, -90.000) /R /A /NF /0"'
+
+
+def test_realtime_status_shows_running_then_ready(project):
+    rc, srv = make_server(project, realtime=True)
+    with srv:
+        c = Client(srv.port, login="")
+        assert c.q("$Start,8") == "#Start,0"  # one fast Go, paced to wall time
+        seen = [c.status()["Running"]]
+        assert wait_for(lambda: seen.append(c.status()["Running"]) or not seen[-1], tries=2000)
+        assert seen[0] is True and seen[-1] is False
+        assert c.status()["Ready"]
+        c.close()
+
+
+# ---- Execute against Abort, other clients, disconnects --------------------------------------------------------
+def test_abort_and_commands_refused_while_execute_runs(project):
+    rc, srv = make_server(project, realtime=True)
+    with srv:
+        a, b = Client(srv.port, login=""), Client(srv.port, login="")
+        a.send(b'$Execute,"Call slow"\r\n')  # 40 x Wait 0.01, paced to wall time
+        assert wait_for(lambda: b.status()["Running"])
+        assert b.q('$Execute,"Print 1"') == "!Execute,21"
+        assert b.q("$SetIO,1,1") == "!SetIO,21"
+        assert b.q("$GetVariable,n") == "!GetVariable,21"
+        assert b.q("$Abort") == "#Abort,0"
+        assert a.line() == "!Execute,99"  # aborted
+        assert b.q("$GetVariable,finished") == "#GetVariable,0"  # it never reached its end
+        assert b.status()["Ready"]
+        assert a.q('$Execute,"Print 5"') == '#Execute,"5"'
+        a.close(), b.close()
+
+
+def test_disconnect_during_execute(project):
+    rc, srv = make_server(project, realtime=True)
+    with srv:
+        a, b = Client(srv.port, login=""), Client(srv.port, login="")
+        a.send(b'$Execute,"Call slow"\r\n')
+        assert wait_for(lambda: b.status()["Running"])
+        a.sock.shutdown(socket.SHUT_RDWR)
+        a.close()  # gone mid-command
+        assert wait_for(lambda: b.status()["Ready"], tries=2000)
+        assert b.q("$GetVariable,finished") == "#GetVariable,1"  # the command ran to its end
+        assert b.q('$Execute,"Print 6"') == '#Execute,"6"'
+        b.close()
+
+
+def test_twenty_concurrent_clients(server):
+    rc, srv = server
+    errors: list[str] = []
+
+    def retry(c, line):
+        """Every command is refused with 21 while another client's Execute runs: ask again (bounded)."""
+        for _ in range(2000):
+            reply = c.q(line)
+            if not reply.endswith(",21"):
+                return reply
+        return "still 21"
+
+    def work(k: int):
+        try:
+            c = Client(srv.port, login="secret")
+            for i in range(10):
+                bit = 100 + k
+                if retry(c, f"$SetMemIO,{bit},1") != "#SetMemIO,0" or retry(c, f"$GetMemIO,{bit}") != "#GetMemIO,1":
+                    errors.append(f"client {k}: memio")
+                reply = retry(c, f'$Execute,"Print {k} * 100 + {i}"')
+                if reply != f'#Execute,"{k * 100 + i}"':
+                    errors.append(f"client {k}: {reply}")
+            c.close()
+        except Exception as exc:  # noqa: BLE001 - reported below
+            errors.append(f"client {k}: {exc!r}")
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(20)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(30)
+    assert not any(t.is_alive() for t in threads)
+    assert errors == []
+    assert all(rc.ctl.memio.get(100 + k) == 1 for k in range(20))
