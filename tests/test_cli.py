@@ -20,7 +20,7 @@ def test_run_paper_program_writes_the_trace(tmp_path):
     assert "cycle time" in r.stderr and "3 motions" in r.stderr
     d = read_csv(out)
     with open(out) as f:
-        assert f.readline().strip() == "t,line,j1,j2,j3,j4,j5,j6,x,y,z,u,v,w"
+        assert f.readline().strip().split(",")[:14] == "t,line,j1,j2,j3,j4,j5,j6,x,y,z,u,v,w".split(",")
     assert d["t"][0] == 0 and d["line"][0] == 0
     # last sample = end state: back at P1 (240, 200, 200, 0, 0, 180)
     assert np.allclose([d[c][-1] for c in "xyzuvw"], [240, 200, 200, 0, 0, 180], atol=1e-4)

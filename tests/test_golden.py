@@ -1,33 +1,59 @@
-"""Golden traces: each program in programs/ is run at a coarse dt and compared with its checked-in trace.
+"""Golden traces: every program in programs/ (a .prg, or a folder holding a project) is run through ``spel run``
+at a coarse dt and its trace compared with the checked-in one under tests/golden/, with ``spel diff`` semantics
+(default tolerances: 1e-5 deg, 1e-5 mm; line and context columns exact).
 
-``pytest --update-golden`` rewrites them after a deliberate change (review the diff before committing).
+``pytest --update-golden`` rewrites them after a deliberate change (review ``git diff tests/golden`` before
+committing). A program without a golden trace gets one written on its first run (the test then skips).
+CASES gives a program its robot and dt where the defaults (cx4, 0.01 s) do not fit.
 """
-from pathlib import Path
+import contextlib
+import io
 
-import numpy as np
 import pytest
 
 from helpers import PROGRAMS, ROOT
-from spel.project import open_session
-from spel.trace import read_csv
+from spel.cli import main as spel_main
+from spel.tracetools.diff import compare
+from spel.tracetools.formats import read_trace
 
 GOLDEN = ROOT / "tests" / "golden"
+DEFAULT = dict(robot="cx4", dt=0.01)
 CASES = {"paper_ecp": dict(robot="cx4", dt=0.01)}
 
 
-@pytest.mark.parametrize("name", sorted(CASES))
+def programs() -> dict:
+    """{name: path}: each programs/*.prg, and each folder of programs/ that holds .prg files."""
+    found = {p.stem: p for p in PROGRAMS.glob("*.prg")}
+    found.update({d.name: d for d in PROGRAMS.iterdir() if d.is_dir() and any(d.glob("*.prg"))})
+    return found
+
+
+def run_to_trace(path, out, robot, dt, fmt=None):
+    """``spel run`` in-process; returns (exit status, stdout, stderr)."""
+    argv = ["run", str(path), "--robot", robot, "--dt", str(dt), "--trace", str(out)]
+    if fmt:
+        argv += ["--trace-format", fmt]
+    so, se = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(so), contextlib.redirect_stderr(se):
+        status = spel_main(argv)
+    return status, so.getvalue(), se.getvalue()
+
+
+@pytest.mark.parametrize("name", sorted(programs()))
 def test_golden_trace(name, tmp_path, update_golden):
-    opts = CASES[name]
-    session = open_session([PROGRAMS / f"{name}.prg"], robot=opts["robot"], dt=opts["dt"], out=open("/dev/null", "w"))
-    session.interpreter.run()
+    opts = {**DEFAULT, **CASES.get(name, {})}
     out = tmp_path / f"{name}.csv"
-    session.controller.trace.write_csv(out)
+    status, _, err = run_to_trace(programs()[name], out, opts["robot"], opts["dt"])
+    assert status in (0, 1), err  # 1: the program stops with a SPEL+ error; its trace up to there is golden
     golden = GOLDEN / f"{name}.csv"
     if update_golden or not golden.exists():
-        golden.write_text(out.read_text())
-        pytest.skip("golden trace written")
-    a, b = read_csv(golden), read_csv(out)
-    assert list(a) == list(b)
-    assert len(a["t"]) == len(b["t"])
-    for col in a:
-        assert np.allclose(a[col], b[col], atol=1e-5), f"column {col} differs"
+        golden.write_bytes(out.read_bytes())
+        pytest.skip(f"golden trace {golden.name} written")
+    res = compare(read_trace(golden), read_trace(out))
+    assert res.equal, (res.format(f"golden/{golden.name}", "now") +
+                       "\n(a deliberate change? rewrite with: python -m pytest tests/test_golden.py --update-golden)")
+
+
+def test_every_golden_trace_has_its_program():
+    stale = sorted(p.stem for p in GOLDEN.glob("*.csv") if p.stem not in programs())
+    assert not stale, f"golden traces without a program in programs/: {stale} (delete them)"

@@ -1,4 +1,4 @@
-"""``spel run``: run a program and write its trace."""
+"""``spel run``: run a program, stream its trace to a file, report the cycle."""
 from __future__ import annotations
 
 import sys
@@ -18,24 +18,47 @@ def add_run_options(p):
 
 
 def add_parser(sub):
+    from ..tracetools.formats import FORMATS
+
     p = sub.add_parser("run", help="run a program and write its joint trajectory")
     add_run_options(p)
-    p.add_argument("--trace", help="write the trace (CSV) to this file")
+    p.add_argument("--trace", help="write the trace to this file (.csv, .npz or .json; streamed, atomic)")
+    p.add_argument("--trace-format", choices=FORMATS,
+                   help="trace format (default: from the extension; epson = Epson's motion-log columns)")
+    p.add_argument("--report", action="store_true", help="print a per-motion cycle-time table on stderr")
+    p.add_argument("--report-json", metavar="FILE", help="write the per-motion report as JSON")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from ..interp.interpreter import run_in_big_stack
     from ..project import open_session
+    from ..tracetools.formats import format_for, open_sink
+    from ..tracetools.report import MotionReport
 
     if args.dt <= 0 or args.dt > 1:
         print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
         return 2
+    if args.trace:
+        try:
+            format_for(args.trace, args.trace_format)
+        except SpelError as e:
+            print(f"spel: {e.message}", file=sys.stderr)
+            return 2
     session = None
+    report = None
     status = 0
     try:
         session = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt,
                                max_time=args.max_time, max_steps=args.max_steps, realtime=args.realtime)
+        trace = session.controller.trace
+        if args.report or args.report_json:
+            report = MotionReport(session.controller)
+            for chunk in trace.chunks():
+                report.observe(chunk)
+            trace.observers.append(report.observe)
+        if args.trace:
+            trace.stream_to(open_sink(args.trace, trace.n, trace.dt, args.trace_format))
         run_in_big_stack(session.interpreter.run, args.function)
     except SpelError as e:
         sys.stdout.flush()
@@ -44,8 +67,13 @@ def run(args) -> int:
     finally:
         if session is not None:
             ctl = session.controller
-            if args.trace and ctl.trace is not None:
-                ctl.trace.write_csv(args.trace)
+            if ctl.trace is not None:
+                ctl.trace.close()  # the trace file appears, holding every sample up to here
+            if report is not None:
+                if args.report:
+                    print(report.table(), file=sys.stderr)
+                if args.report_json:
+                    report.write_json(args.report_json)
             t = session.interpreter.sched.tick * ctl.dt
             print(f"spel: cycle time {t:.3f} s, {len(ctl.motions)} motion{'s' if len(ctl.motions) != 1 else ''}"
                   + (f", trace {args.trace} ({len(ctl.trace)} samples)" if args.trace and ctl.trace else ""),

@@ -1,0 +1,349 @@
+"""Trace files: writers (sinks a :class:`spel.trace.TraceRecorder` streams into) and one reader for all formats.
+
+Formats (the name follows the file extension unless given):
+
+``csv``
+    The contract of :mod:`spel.trace`: header ``t,line,j1..jN,x,y,z,u,v,w`` then the context columns; 6 decimals.
+``npz``
+    numpy archive: ``columns`` (names as in the CSV), ``data`` (N, C) float64 at full precision, ``dt``.
+    Entries are stored uncompressed with a fixed time stamp, so the same run gives the same bytes.
+``json``
+    ``{"format": "spel-trace", "version": 1, "dt": ..., "columns": [...], "rows": [[...], ...]}``, one row a line.
+``epson``
+    The motion-log layout of Epson's SPEL Analysis Tool: ``ElapsedTime,X,Y,Z,U,V,W,J1..JN,TCPSpeed`` (s; mm,
+    deg; deg or mm per joint; TCPSpeed mm/s, see :func:`spel.tracetools.derived.tcp_speed`). It has no line
+    or context columns. Usually a ``.csv`` file: the reader tells it by its header.
+
+Every writer is atomic: the file appears under its name only when complete (temporary file, then rename);
+after a runtime error it holds every sample up to the stop. Reading gives canonical column names (``t``,
+``x``..``w``, ``j1``..``jN``, ``tcp_speed``).
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SpelError, Span
+from .. import trace as _trace
+from ..trace import (AtomicFile, SampleContext, TraceChunk, all_columns, clean, csv_header, csv_rows, format_rows,
+                     row_format)
+from .derived import tcp_speed
+
+FORMATS = ("csv", "npz", "json", "epson")
+EXTENSIONS = {".csv": "csv", ".npz": "npz", ".json": "json"}
+DECIMALS = 6
+#: A fixed time stamp for the entries of an .npz archive (determinism: same run, same bytes).
+ZIP_DATE = (1980, 1, 1, 0, 0, 0)
+
+
+def format_for(path, fmt: str | None = None) -> str:
+    """The format to write ``path`` in: ``fmt`` if given, else from the extension (SpelError 3005 if neither)."""
+    if fmt:
+        if fmt not in FORMATS:
+            raise SpelError(3005, f"unknown trace format {fmt!r} (use one of {', '.join(FORMATS)})")
+        return fmt
+    found = EXTENSIONS.get(Path(path).suffix.lower())
+    if found is None:
+        raise SpelError(3005, f"cannot tell the trace format of {path} from its extension "
+                              f"(use .csv, .npz or .json, or --trace-format)")
+    return found
+
+
+def _batches(chunk: TraceChunk):
+    step = _trace.FORMAT_BATCH
+    for a in range(0, len(chunk), step):
+        yield TraceChunk(chunk.ticks[a:a + step], chunk.line[a:a + step], chunk.q[a:a + step],
+                         chunk.pose[a:a + step], chunk.context)
+
+
+# -- writers ------------------------------------------------------------------------------------------------
+class CsvSink:
+    """The contract CSV, streamed."""
+
+    def __init__(self, path, njoints: int, dt: float):
+        self.file = AtomicFile(path)
+        self.file.write(csv_header(njoints))
+
+    def write(self, chunks, dt):
+        for chunk in chunks:
+            for text in csv_rows(chunk, dt, DECIMALS):
+                self.file.write(text)
+
+    def close(self):
+        self.file.close()
+
+    def discard(self):
+        self.file.discard()
+
+
+class JsonSink:
+    """JSON, streamed one row a line."""
+
+    def __init__(self, path, njoints: int, dt: float):
+        self.names = all_columns(njoints)
+        self.fmt = row_format(self.names, DECIMALS)
+        self.file = AtomicFile(path)
+        self.file.write('{"format": "spel-trace", "version": 1, "dt": %s,\n "columns": %s,\n "rows": [\n'
+                        % (json.dumps(float(dt)), json.dumps(self.names)))
+        self.first = True
+
+    def write(self, chunks, dt):
+        for chunk in chunks:
+            for part in _batches(chunk):
+                m = part.matrix(dt)
+                m[:, 2:] = clean(m[:, 2:], DECIMALS)
+                text = format_rows(m, self.fmt, prefix="[", suffix="],\n")
+                if text:
+                    self.file.write(("" if self.first else ",\n") + text[:-2])
+                    self.first = False
+
+    def close(self):
+        self.file.write("\n]}\n")
+        self.file.close()
+
+    def discard(self):
+        self.file.discard()
+
+
+class EpsonSink:
+    """Epson's motion-log layout (see the module docstring); TCPSpeed carried across chunks."""
+
+    def __init__(self, path, njoints: int, dt: float):
+        self.n = njoints
+        self.names = epson_columns(njoints)
+        self.fmt = ",".join([f"%.{DECIMALS}f"] * len(self.names))
+        self.file = AtomicFile(path)
+        self.file.write(",".join(self.names) + "\n")
+        self.prev = None
+
+    def write(self, chunks, dt):
+        for chunk in chunks:
+            for part in _batches(chunk):
+                tool = np.full(len(part), part.context.tool)
+                v = tcp_speed(part.pose[:, :3], tool, dt, self.prev)
+                self.prev = (part.pose[-1, :3], part.context.tool)
+                m = np.column_stack([part.ticks * dt, clean(part.pose, DECIMALS), clean(part.q, DECIMALS),
+                                     clean(v, DECIMALS)])
+                self.file.write(format_rows(m, self.fmt))
+
+    def close(self):
+        self.file.close()
+
+    def discard(self):
+        self.file.discard()
+
+
+class NpzSink:
+    """An .npz archive; the data go to a raw temporary file first and are copied into the archive at the end,
+    so memory stays flat."""
+
+    def __init__(self, path, njoints: int, dt: float):
+        self.path = Path(path)
+        self.names = all_columns(njoints)
+        self.dt = float(dt)
+        directory = self.path.parent if str(self.path.parent) else Path(".")
+        fd, self.raw_path = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".raw", dir=directory)
+        self.raw = os.fdopen(fd, "wb")
+        self.rows = 0
+
+    def write(self, chunks, dt):
+        for chunk in chunks:
+            for part in _batches(chunk):
+                m = np.ascontiguousarray(part.matrix(dt), dtype="<f8")
+                self.raw.write(m.tobytes())
+                self.rows += len(m)
+
+    def close(self):
+        self.raw.close()
+        try:
+            with AtomicFile(self.path, "wb") as out, zipfile.ZipFile(out.file, "w", zipfile.ZIP_STORED) as z:
+                _zip_array(z, "columns", np.array(self.names))
+                _zip_array(z, "dt", np.array(self.dt))
+                header = {"descr": "<f8", "fortran_order": False, "shape": (self.rows, len(self.names))}
+                with z.open(_zip_info("data.npy"), "w", force_zip64=True) as f:
+                    np.lib.format.write_array_header_1_0(f, header)
+                    with open(self.raw_path, "rb") as src:
+                        shutil.copyfileobj(src, f, 1 << 20)
+        finally:
+            os.unlink(self.raw_path)
+
+    def discard(self):
+        self.raw.close()
+        os.unlink(self.raw_path)
+
+
+def _zip_info(name: str) -> zipfile.ZipInfo:
+    info = zipfile.ZipInfo(name, date_time=ZIP_DATE)
+    info.compress_type = zipfile.ZIP_STORED
+    info.external_attr = 0o644 << 16
+    return info
+
+
+def _zip_array(z: zipfile.ZipFile, name: str, array: np.ndarray):
+    with z.open(_zip_info(name + ".npy"), "w") as f:
+        np.lib.format.write_array(f, array, allow_pickle=False)
+
+
+SINKS = {"csv": CsvSink, "npz": NpzSink, "json": JsonSink, "epson": EpsonSink}
+
+
+def open_sink(path, njoints: int, dt: float, fmt: str | None = None):
+    """A writer for ``path`` in ``fmt`` (or the format of its extension)."""
+    return SINKS[format_for(path, fmt)](path, njoints, dt)
+
+
+def write_trace(recorder, path, fmt: str | None = None):
+    """Write an in-memory recorder's samples to ``path`` (atomically)."""
+    sink = open_sink(path, recorder.n, recorder.dt, fmt)
+    try:
+        sink.write(recorder.chunks(), recorder.dt)
+    except BaseException:
+        sink.discard()
+        raise
+    sink.close()
+
+
+def epson_columns(njoints: int) -> list[str]:
+    return ["ElapsedTime", "X", "Y", "Z", "U", "V", "W"] + [f"J{i + 1}" for i in range(njoints)] + ["TCPSpeed"]
+
+
+# -- reader -------------------------------------------------------------------------------------------------
+@dataclass
+class Trace:
+    """A trace read back: {canonical column name: array}, the format it came in, and its sample period."""
+
+    columns: dict
+    format: str
+    path: str
+    dt: float | None = None
+
+    def __getitem__(self, name):
+        return self.columns[name]
+
+    def __contains__(self, name):
+        return name in self.columns
+
+    def __len__(self):
+        return len(self.columns["t"]) if "t" in self.columns else 0
+
+    @property
+    def joints(self) -> list[str]:
+        """Joint column names j1..jN in order."""
+        return sorted((c for c in self.columns if c[0] == "j" and c[1:].isdigit()), key=lambda c: int(c[1:]))
+
+    def matrix(self, names) -> np.ndarray:
+        return np.column_stack([self.columns[c] for c in names])
+
+
+CANONICAL = {"ElapsedTime": "t", "TCPSpeed": "tcp_speed"}
+
+
+def canonical_name(name: str) -> str:
+    name = name.strip()
+    if name in CANONICAL:
+        return CANONICAL[name]
+    return name.lower()
+
+
+def _bad(path, message, line=None):
+    return SpelError(7010, message, Span(str(path), line) if line else Span(str(path), 0))
+
+
+def read_trace(path, fmt: str | None = None) -> Trace:
+    """Read a trace of any format (told by ``fmt``, else the extension, else the CSV header)."""
+    path = Path(path)
+    if not path.is_file():
+        raise SpelError(3005, f"cannot read the trace {path}: no such file")
+    kind = fmt or EXTENSIONS.get(path.suffix.lower()) or "csv"
+    try:
+        if kind == "npz":
+            with np.load(path, allow_pickle=False) as z:
+                names = [str(c) for c in z["columns"]]
+                data = z["data"]
+                dt = float(z["dt"]) if "dt" in z.files else None
+            cols = {canonical_name(c): data[:, i] for i, c in enumerate(names)}
+            return Trace(cols, "npz", str(path), dt or _dt_of(cols))
+        if kind == "json":
+            with open(path, encoding="utf-8") as f:
+                doc = json.load(f)
+            names = doc["columns"]
+            data = np.asarray(doc["rows"], dtype=np.float64).reshape(-1, len(names))
+            cols = {canonical_name(c): data[:, i] for i, c in enumerate(names)}
+            return Trace(cols, "json", str(path), doc.get("dt") or _dt_of(cols))
+        return _read_csv_like(path)
+    except SpelError:
+        raise
+    except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile) as e:
+        raise _bad(path, f"cannot read the trace {path}: {e}") from None
+
+
+def _read_csv_like(path: Path) -> Trace:
+    with open(path, encoding="ascii", errors="replace") as f:
+        header = [c.strip() for c in f.readline().strip().split(",")]
+        if not header or header == [""]:
+            raise _bad(path, f"{path} is empty: no header line", 1)
+        kind = "epson" if header[0] == "ElapsedTime" else "csv"
+        if kind == "csv" and header[0] != "t":
+            raise _bad(path, f"{path}: the header starts with {header[0]!r}, not 't' or 'ElapsedTime'", 1)
+        try:
+            data = np.loadtxt(f, delimiter=",", ndmin=2, dtype=np.float64)
+        except ValueError as e:
+            raise _bad(path, f"{path} is not a trace: {e}") from None
+    if data.size and data.shape[1] != len(header):
+        raise _bad(path, f"{data.shape[1]} fields per row where the header has {len(header)}", 2)
+    data = data.reshape(-1, len(header))
+    cols = {canonical_name(c): data[:, i] for i, c in enumerate(header)}
+    return Trace(cols, kind, str(path), _dt_of(cols))
+
+
+def _dt_of(cols) -> float | None:
+    t = cols.get("t")
+    if t is None or len(t) < 2:
+        return None
+    return float(np.round(t[1] - t[0], 9))
+
+
+# -- conversion ---------------------------------------------------------------------------------------------
+def chunks_from_trace(trace: Trace) -> tuple[list[TraceChunk], int, float]:
+    """A trace read back as recorder chunks (runs of samples sharing line and context): (chunks, njoints, dt).
+    Columns a format lacks (an Epson log has no line or context) are 0."""
+    n = len(trace)
+    dt = trace.dt or 1.0
+    joints = trace.joints
+    zeros = np.zeros(n)
+    col = lambda c: trace[c] if c in trace else zeros  # noqa: E731
+    ticks = np.rint(trace["t"] / dt).astype(np.int64)
+    q = trace.matrix(joints) if joints else np.zeros((n, 0))
+    pose = np.column_stack([col(c) for c in "xyzuvw"])
+    key = np.column_stack([col(c) for c in ("line", "motion", "tool", "ecp", "ecp_x", "ecp_y", "ecp_z")])
+    cuts = np.flatnonzero((np.diff(key, axis=0) != 0).any(axis=1)) + 1 if n else []
+    chunks = []
+    for idx in np.split(np.arange(n), cuts):
+        if not len(idx):
+            continue
+        k = key[idx[0]]
+        ctx = SampleContext(int(k[1]), int(k[2]), int(k[3]), (float(k[4]), float(k[5]), float(k[6])))
+        chunks.append(TraceChunk(ticks[idx], key[idx, 0].astype(np.int64), q[idx], pose[idx], ctx))
+    return chunks, len(joints), dt
+
+
+def convert(source, target, fmt: str | None = None) -> int:
+    """Rewrite trace ``source`` (any format) as ``target`` (format ``fmt`` or its extension); the sample count."""
+    fmt = format_for(target, fmt)
+    trace = read_trace(source)
+    chunks, n, dt = chunks_from_trace(trace)
+    sink = open_sink(target, n, dt, fmt)
+    try:
+        sink.write(chunks, dt)
+    except BaseException:
+        sink.discard()
+        raise
+    sink.close()
+    return len(trace)

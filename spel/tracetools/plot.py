@@ -1,0 +1,165 @@
+"""Figures of a trace (``spel plot``), drawn with matplotlib (Agg, no display needed).
+
+``joints``  joint angles against time (deg; mm for prismatic joints), each motion's start marked with its line;
+``speeds``  joint speeds (deg/s) and the TCP speed (mm/s) against time, motions marked the same way;
+``path``    the TCP path in 3-D (robot coordinates, mm), one colour per motion;
+``ecp``     for ECP motions, the ECP's path in the part frame (the Tool in force), mm: the contact line and
+            circle the program taught, which the TCP path does not show.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import SpelError
+from ..trace import AtomicFile
+from .derived import ecp_in_part, joint_speed, motion_starts, tcp_speed
+
+KINDS = ("joints", "speeds", "path", "ecp")
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _segments(trace):
+    """[(label, sample indices)] per motion (from the ``motion`` column, else from ``line``); still samples
+    are left out when the trace says which they are."""
+    n = len(trace)
+    if "motion" in trace:
+        m = trace["motion"].astype(int)
+        out = []
+        for k in np.unique(m[m > 0]):
+            idx = np.flatnonzero(m == k)
+            line = int(trace["line"][idx[0]]) if "line" in trace else 0
+            out.append((f"motion {k} (line {line})", idx))
+        return out
+    if "line" in trace:
+        line = trace["line"].astype(int)
+        cuts = np.flatnonzero(np.diff(line) != 0) + 1
+        return [(f"line {line[i[0]]}", i) for i in np.split(np.arange(n), cuts) if len(i) and line[i[0]]]
+    return [("trace", np.arange(n))]
+
+
+def _mark_motions(ax, trace, with_labels=True):
+    motion = trace["motion"] if "motion" in trace else None
+    line = trace["line"] if "line" in trace else None
+    if line is None:
+        return
+    t = trace["t"]
+    for i, ln in motion_starts(motion, line):
+        ax.axvline(t[i - 1] if i else t[0], color="0.6", lw=0.8, ls="--", zorder=0)
+        if with_labels:
+            ax.annotate(f"L{ln}", (t[i - 1] if i else t[0], 1.0), xycoords=("data", "axes fraction"),
+                        xytext=(2, -10), textcoords="offset points", fontsize=8, color="0.35")
+
+
+def _title(trace, what):
+    return f"{trace.path}: {what}"
+
+
+def plot_joints(trace, plt):
+    fig, ax = plt.subplots(figsize=(10, 5.5))
+    for j in trace.joints:
+        ax.plot(trace["t"], trace[j], lw=1.4, label=j.upper())
+    _mark_motions(ax, trace)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("joint position (deg; mm for prismatic joints)")
+    ax.set_title(_title(trace, "joint positions (dashed: motion starts, Lnn = source line)"))
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", ncol=min(6, len(trace.joints)), fontsize=9)
+    return fig
+
+
+def plot_speeds(trace, plt):
+    dt = trace.dt or 1.0
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True)
+    q = trace.matrix(trace.joints)
+    qd = joint_speed(q, dt)
+    for k, j in enumerate(trace.joints):
+        a1.plot(trace["t"], qd[:, k], lw=1.2, label=j.upper())
+    tool = trace["tool"] if "tool" in trace else np.zeros(len(trace))
+    v = trace["tcp_speed"] if "tcp_speed" in trace else tcp_speed(trace.matrix(["x", "y", "z"]), tool, dt)
+    a2.plot(trace["t"], v, color="k", lw=1.2, label="TCP")
+    for ax in (a1, a2):
+        _mark_motions(ax, trace, with_labels=ax is a1)
+        ax.grid(True, alpha=0.3)
+    a1.set_ylabel("joint speed (deg/s; mm/s prismatic)")
+    a1.legend(loc="best", ncol=min(6, len(trace.joints)), fontsize=9)
+    a1.set_title(_title(trace, "speeds (dashed: motion starts, Lnn = source line)"))
+    a2.set_ylabel("TCP speed (mm/s)")
+    a2.set_xlabel("time (s)")
+    a2.legend(loc="best", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _equal_3d(ax, xyz):
+    lo, hi = xyz.min(axis=0), xyz.max(axis=0)
+    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1.0)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1))
+
+
+def _plot_3d(trace, plt, xyz, segments, title, frame):
+    fig = plt.figure(figsize=(8.5, 8))
+    ax = fig.add_subplot(projection="3d")
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, (label, idx) in enumerate(segments):
+        p = xyz[idx]
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], lw=2, color=colours[k % len(colours)], label=label)
+    starts = np.array([xyz[idx[0]] for _, idx in segments])
+    ends = np.array([xyz[idx[-1]] for _, idx in segments])
+    ax.scatter(*starts.T, color="g", s=25, marker="o", label="motion start", depthshade=False)
+    ax.scatter(*ends.T, color="r", s=25, marker="s", label="motion end", depthshade=False)
+    _equal_3d(ax, np.vstack([xyz[i] for _, i in segments]))
+    ax.set_xlabel(f"X {frame} (mm)")
+    ax.set_ylabel(f"Y {frame} (mm)")
+    ax.set_zlabel(f"Z {frame} (mm)")
+    ax.set_title(title)
+    ax.legend(loc="upper left", fontsize=8)
+    return fig
+
+
+def plot_path(trace, plt):
+    xyz = trace.matrix(["x", "y", "z"])
+    segs = _segments(trace)
+    if not segs:
+        segs = [("trace", np.arange(len(trace)))]
+    return _plot_3d(trace, plt, xyz, segs, _title(trace, "TCP path (robot coordinates)"), "robot")
+
+
+def plot_ecp(trace, plt):
+    if "ecp" not in trace or not (trace["ecp"] != 0).any():
+        raise SpelError(7010, f"{trace.path} has no ECP motion (no sample with an ECP in its 'ecp' column)")
+    sel = trace["ecp"] != 0
+    e = np.zeros((len(trace), 3))
+    pose = trace.matrix(["x", "y", "z", "u", "v", "w"])
+    e[sel] = ecp_in_part(pose[sel], trace.matrix(["ecp_x", "ecp_y", "ecp_z"])[sel])
+    segs = [(label, idx[sel[idx]]) for label, idx in _segments(trace)]
+    segs = [(f"{label}, ECP {int(trace['ecp'][idx[0]])}", idx) for label, idx in segs if len(idx)]
+    fig = _plot_3d(trace, plt, e, segs, _title(trace, "ECP path seen from the held part (Tool frame)"), "part")
+    ax = fig.axes[0]
+    ax.scatter([0], [0], [0], color="k", marker="+", s=60, label="part frame origin (TCP)", depthshade=False)
+    ax.legend(loc="upper left", fontsize=8)
+    return fig
+
+
+PLOTS = {"joints": plot_joints, "speeds": plot_speeds, "path": plot_path, "ecp": plot_ecp}
+
+
+def plot(trace, out, what: str = "joints", dpi: int = 110):
+    """Draw figure ``what`` of ``trace`` (:class:`spel.tracetools.formats.Trace`) into the PNG ``out``."""
+    plt = _pyplot()
+    fig = PLOTS[what](trace, plt)
+    try:
+        with AtomicFile(out, "wb") as f:
+            fig.savefig(f.file, dpi=dpi, format="png")
+    finally:
+        plt.close(fig)

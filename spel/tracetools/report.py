@@ -1,0 +1,118 @@
+"""The cycle-time report of ``spel run --report``: per motion its line, command, start, duration, distance, peak
+TCP speed and peak joint speed as % of the joint's maximum; the total cycle time.
+
+It watches the samples as they are recorded (an observer of :class:`spel.trace.TraceRecorder`), so it needs no
+trace in memory. Definitions (docs/semantics.md, "Traces"):
+
+* duration: the ticks the motion occupies times dt (s); start: the time of the sample before its first one;
+* distance: the TCP's path, the sum of |p_k - p_(k-1)| over the motion's samples (mm); ``path`` is the planned
+  length of the controlled point (the TCP on Move/Arc, the ECP's path on the part for ECP motion; 0 for PTP);
+* speeds: backward differences over one sample (:mod:`spel.tracetools.derived`);
+* cycle time: the trace's last time stamp.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..trace import write_text_atomic
+from .derived import joint_speed, tcp_speed
+
+COMMAND_NAMES = {"go": "Go", "move": "Move", "arc": "Arc", "arc3": "Arc3", "jump": "Jump", "jump3": "Jump3",
+                 "jump3cp": "Jump3CP", "bgo": "BGo", "bmove": "BMove", "tgo": "TGo", "tmove": "TMove",
+                 "pass": "Pass", "pulse": "Pulse", "home": "Home", "cvmove": "CVMove", "jtran": "JTran",
+                 "ptran": "PTran"}
+
+
+@dataclass
+class MotionRow:
+    index: int
+    line: int
+    command: str
+    start: float  # s
+    duration: float  # s
+    distance: float  # mm, TCP
+    path: float  # mm, planned path of the controlled point
+    peak_tcp_speed: float  # mm/s
+    peak_joint_speed_pct: float  # % of the joint's vmax
+    peak_joint: int  # 1-based
+
+
+class _Peaks:
+    __slots__ = ("distance", "tcp", "joint_pct", "joint", "ecp")
+
+    def __init__(self):
+        self.distance, self.tcp, self.joint_pct, self.joint, self.ecp = 0.0, 0.0, 0.0, 0, False
+
+
+class MotionReport:
+    """Per-motion statistics of a run, gathered from the recorded samples.
+
+    Parameters
+    ----------
+    controller : spel.controller.Controller
+        Gives dt, the robot's joint maxima (``robot.vmax``, SPEL units/s) and the motion records.
+    """
+
+    def __init__(self, controller):
+        self.ctl = controller
+        self.dt = controller.dt
+        self.vmax = np.asarray(controller.robot.vmax, dtype=np.float64)
+        self.peaks: dict[int, _Peaks] = {}
+        self.prev = None  # (q, xyz, tool) of the last sample seen
+        self.last_tick = -1
+
+    def observe(self, chunk):
+        q = chunk.q
+        tool = np.full(len(chunk), chunk.context.tool)
+        prev_q = None if self.prev is None else self.prev[0]
+        prev_p = None if self.prev is None else (self.prev[1], self.prev[2])
+        motion = chunk.context.motion
+        if motion:
+            v = tcp_speed(chunk.pose[:, :3], tool, self.dt, prev_p)
+            pct = joint_speed(q, self.dt, prev_q) / self.vmax * 100.0
+            pk = self.peaks.setdefault(motion, _Peaks())
+            pk.distance += float(v.sum() * self.dt)
+            pk.tcp = max(pk.tcp, float(v.max()))
+            k = int(np.argmax(pct.max(axis=0)))
+            if pct[:, k].max() > pk.joint_pct:
+                pk.joint_pct, pk.joint = float(pct[:, k].max()), k + 1
+            pk.ecp = pk.ecp or chunk.context.ecp != 0
+        self.prev = (q[-1].copy(), chunk.pose[-1, :3].copy(), chunk.context.tool)
+        self.last_tick = int(chunk.ticks[-1])
+
+    @property
+    def cycle_time(self) -> float:
+        """The last time stamp seen (s)."""
+        return max(self.last_tick, 0) * self.dt
+
+    def rows(self) -> list[MotionRow]:
+        out = []
+        for i, rec in enumerate(self.ctl.motions, start=1):
+            pk = self.peaks.get(i, _Peaks())
+            name = COMMAND_NAMES.get(rec.command, rec.command.capitalize()) + (" ECP" if pk.ecp else "")
+            out.append(MotionRow(i, rec.line, name, rec.start_tick * self.dt, rec.ticks * self.dt, pk.distance,
+                                 float(rec.length), pk.tcp, pk.joint_pct, pk.joint))
+        return out
+
+    def table(self) -> str:
+        """The report as a text table."""
+        head = (f"{'#':>3} {'line':>5}  {'command':<10} {'start s':>9} {'time s':>8} {'TCP mm':>9} {'path mm':>9}"
+                f" {'TCP mm/s':>9}  peak joint")
+        lines = [head]
+        for r in self.rows():
+            joint = f"J{r.peak_joint} {r.peak_joint_speed_pct:5.1f} %" if r.peak_joint else "-"
+            lines.append(f"{r.index:>3} {r.line:>5}  {r.command:<10} {r.start:9.3f} {r.duration:8.3f}"
+                         f" {r.distance:9.2f} {r.path:9.2f} {r.peak_tcp_speed:9.2f}  {joint}")
+        lines.append(f"cycle time {self.cycle_time:.3f} s, {len(self.ctl.motions)} motions")
+        return "\n".join(lines)
+
+    def as_dict(self) -> dict:
+        return {"cycle_time": round(self.cycle_time, 9), "dt": self.dt,
+                "motions": [{k: (round(v, 6) if isinstance(v, float) else v) for k, v in asdict(r).items()}
+                            for r in self.rows()]}
+
+    def write_json(self, path):
+        write_text_atomic(path, json.dumps(self.as_dict(), indent=1) + "\n")
