@@ -1,9 +1,16 @@
-"""The virtual controller: one robot's state (joints, motor, power, speeds, tools, locals, ECPs), its points
-and I/O, and the trace. The interpreter calls it; it calls the motion planners and the kinematics.
+"""The virtual controller: one robot's state (joints, motor, power, speeds, tools, locals, base, ECPs, arches,
+LimZ), its points, curves and I/O, and the trace. The interpreter calls it; it calls the motion planners and the
+kinematics.
 
-Frames (docs/semantics.md, "Frames"): a point in local n is a Tool pose ``Local[n] @ P``; the TCP is
-``flange @ Tool[t]``; ECP poses are in robot coordinates. Time is in ticks of ``dt`` seconds, owned by the
-interpreter's scheduler; the controller only records samples up to the tick it is told.
+Frames (docs/semantics.md, "Frames"): a point in local n is a Tool pose ``Local[n] @ P`` in base coordinates;
+base coordinates are ``Base^-1`` of the robot's absolute frame; the TCP is ``flange @ Tool[t]``; ECP poses are in
+base coordinates. Time is in ticks of ``dt`` seconds, owned by the interpreter's scheduler.
+
+Motion runs ahead of the clock: a started motion puts its samples in a *future buffer* (ticks ``tick + 1`` on);
+``advance(to_tick)`` plays them into the trace and holds the last pose after them. That is what lets CP On hand
+over at the start of deceleration (the next motion is superposed on the remaining samples: the robot keeps
+moving at the junction), ``Till`` and ``Sense`` replace the rest of a motion at the tick their condition is
+seen, and a refusal mid-path keep every sample up to the stop.
 """
 from __future__ import annotations
 
@@ -11,31 +18,48 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .errors import MotionError, SpelError, SpelRuntimeError
-from .kinematics.frames import pose_from_xyzuvw, xyzuvw_from_pose, inv_pose
+from .errors import MotionError, SpelRuntimeError
+from .kinematics.frames import inv_pose, pose_from_xyzuvw, xyzuvw_from_pose
 from .kinematics.ik import Config
-from .motion import ECP_COMMANDS, PLANNERS, MotionRequest, Speeds, Target
+from .motion import BLEND_KIND, ECP_COMMANDS, PLANNERS, MotionRequest, Speeds, Target
+from .motion.base import joint_stop
 from .points import Point
-from .trace import TraceRecorder
+from .trace import SampleContext, TraceRecorder
 
 #: Power Low caps (Language Reference: "Speed is limited to 5", "SpeedS is limited to 50"); the Accel and
 #: AccelS caps equal the defaults, which Epson does not publish (ASSUMPTION, docs/semantics.md).
 LOW_POWER_CAPS = Speeds()
 FRAME_NUMBERS = range(0, 16)
+#: Arch n (0-6) default depart/approach distances in mm (reference: 0: 30/30, +10 per step).
+DEFAULT_ARCHES = {n: (30.0 + 10.0 * n, 30.0 + 10.0 * n) for n in range(7)}
+#: Commands whose target is relative: to the local given by the point (B*) or to the current Tool (T*).
+RELATIVE_LOCAL = {"bgo", "bmove"}
+RELATIVE_TOOL = {"tgo", "tmove"}
 
 
 @dataclass
 class MotionParams:
-    """Programmed values (what Speed, Accel, SpeedS... set), before the Power Low caps."""
+    """Programmed values (what Speed, Accel, SpeedS... set), before the Power Low caps. Depart/approach values
+    follow the main value when a command leaves them out (docs/semantics.md, "Motion")."""
 
     speed: float = 5.0
     speed_depart: float = 5.0
     speed_approach: float = 5.0
     accel: float = 10.0
     decel: float = 10.0
+    accel_depart: float = 10.0
+    decel_depart: float = 10.0
+    accel_approach: float = 10.0
+    decel_approach: float = 10.0
     speeds: float = 50.0
+    speeds_depart: float = 50.0
+    speeds_approach: float = 50.0
     accels: float = 200.0
     decels: float = 200.0
+    accels_depart: float = 200.0
+    decels_depart: float = 200.0
+    accels_approach: float = 200.0
+    decels_approach: float = 200.0
     speedr: float = 50.0
     accelr: float = 200.0
     decelr: float = 200.0
@@ -53,6 +77,48 @@ class MotionRecord:
     duration: float
 
 
+@dataclass
+class CurveDef:
+    """A ``Curve`` definition: points (targets), closed or open, number of axes, ECP number of the mode bits."""
+
+    name: str
+    closed: bool
+    mode: int
+    naxes: int
+    points: list
+    ecp: int = 0
+
+
+@dataclass
+class MotionRun:
+    """A motion in progress: where its samples start (tick), how many, when it hands over (CP), its error."""
+
+    command: str
+    line: int
+    start_tick: int
+    traj: object
+    ticks: int
+    handover: int
+    error: MotionError | None
+    index: int  # 1-based, in Controller.motions
+    blended: bool = False
+
+    @property
+    def end_tick(self) -> int:
+        return self.start_tick + self.ticks
+
+    def tick_of_progress(self, fraction: float) -> int:
+        """First tick at which the motion has done ``fraction`` (0-1) of its distance (``!D n!``)."""
+        prog = self.traj.progress
+        if prog is None or len(prog) == 0:
+            return self.start_tick
+        if fraction <= 0 and prog[0] >= 0:
+            return self.start_tick
+        hit = np.nonzero(prog >= fraction - 1e-12)[0]
+        k = int(hit[0]) if len(hit) else len(prog) - 1
+        return self.start_tick + min(k + 1, self.ticks)
+
+
 class Controller:
     def __init__(self, robot, dt: float = 0.001, record: bool = True):
         self.robot = robot
@@ -66,6 +132,19 @@ class Controller:
         self.ecps: dict[int, np.ndarray] = {}
         self.ecp = 0
         self.locals: dict[int, np.ndarray] = {0: np.eye(4)}
+        self.base = np.eye(4)
+        self.arches = dict(DEFAULT_ARCHES)
+        self.limz = 0.0
+        self.cp_on = False
+        self.fine = None
+        self.weight = (1.0, 0.0)
+        self.inertia = (0.016 if robot.kind == "scara" else 0.03, 0.0)
+        self.homeset: np.ndarray | None = None
+        self.curves: dict[str, CurveDef] = {}
+        self.till_default = None  # AST condition of the Till statement
+        self.sense_default = None
+        self.js = False  # Jump ... Sense stopped above the target
+        self.tillon = False  # the last motion was stopped by Till
         self.points: dict[int, Point] = {}
         self.labels: dict[str, int] = {}
         self.inputs: dict[int, int] = {}
@@ -74,6 +153,16 @@ class Controller:
         self.trace = TraceRecorder(robot.n, dt) if record else None
         self.motions: list[MotionRecord] = []
         self.tick = 0  # last tick the robot state is recorded for
+        self.clock = None  # callable -> the scheduler's tick, set by the interpreter side (Here during motion)
+        self._line = 0
+        # future buffer: samples for ticks tick+1 ... (joints, line, motion index, ECP pose per motion)
+        self._fq = np.zeros((0, robot.n))
+        self._fline = np.zeros(0, np.int64)
+        self._fmotion = np.zeros(0, np.int64)
+        self._fkind: str | None = None
+        self._ecp_of_motion: dict[int, np.ndarray | None] = {}
+        self.last_run: MotionRun | None = None
+        self._q_prev = self.q.copy()
         self._record_start()
 
     # -- state --------------------------------------------------------------------------------------------
@@ -81,30 +170,42 @@ class Controller:
     def tool_pose(self) -> np.ndarray:
         return self.tools[self.tool]
 
+    def sync(self):
+        """Play the motion up to the scheduler's clock (state read by another task during a motion)."""
+        if self.clock is not None:
+            self.advance(self.clock(), self._line)
+
     def tcp_pose(self, q=None) -> np.ndarray:
-        return self.robot.fk(self.q if q is None else q) @ self.tool_pose
+        """TCP pose in base coordinates for joints ``q`` (default: the current ones)."""
+        return inv_pose(self.base) @ self.robot.fk(self.q if q is None else q) @ self.tool_pose
 
     def config(self) -> Config:
         return self.robot.solver.config_of(self.q)
 
     def here(self) -> Point:
         """The current (commanded) position as a point in local 0, with the current configuration flags."""
+        self.sync()
         return Point(tuple(float(c) for c in xyzuvw_from_pose(self.tcp_pose())), 0, self.config())
+
+    def joints_now(self) -> np.ndarray:
+        self.sync()
+        return self.q.copy()
 
     def speeds(self) -> Speeds:
         p = self.params
-        sp = Speeds(p.speed, p.accel, p.decel, p.speeds, p.accels, p.decels, p.speedr, p.accelr, p.decelr)
-        if self.power_high:
-            return sp
-        c = LOW_POWER_CAPS
-        return Speeds(min(sp.speed, c.speed), min(sp.accel, c.accel), min(sp.decel, c.decel),
-                      min(sp.speeds, c.speeds), min(sp.accels, c.accels), min(sp.decels, c.decels),
-                      min(sp.speedr, c.speedr), min(sp.accelr, c.accelr), min(sp.decelr, c.decelr))
+        sp = Speeds(p.speed, p.accel, p.decel, p.speeds, p.accels, p.decels, p.speedr, p.accelr, p.decelr,
+                    p.speed_depart, p.speed_approach, p.accel_depart, p.decel_depart, p.accel_approach,
+                    p.decel_approach, p.speeds_depart, p.speeds_approach, p.accels_depart, p.decels_depart,
+                    p.accels_approach, p.decels_approach)
+        return sp if self.power_high else sp.capped(LOW_POWER_CAPS)
 
     def reset_params(self):
-        """Defaults restored by Motor On, Reset... (Language Reference, Speed/Accel pages)."""
+        """Defaults restored by Motor On, Reset... (Language Reference, Speed/Accel/LimZ/CP pages)."""
         self.params = MotionParams()
         self.power_high = False
+        self.limz = 0.0
+        self.cp_on = False
+        self.fine = None
 
     # -- frames -------------------------------------------------------------------------------------------
     def _check_number(self, n, low, kind, err):
@@ -149,6 +250,42 @@ class Controller:
             raise SpelRuntimeError(2209)
         self.ecps.pop(n, None)
 
+    def local_set(self, n, pose: np.ndarray):
+        n = int(n)
+        if n < 1 or n > 15:
+            raise SpelRuntimeError(2223, f"Local number {n} out of range (1-15)")
+        self.locals[n] = np.asarray(pose, dtype=np.float64)
+
+    def local_clear(self, n):
+        n = int(n)
+        if n == 0:
+            raise SpelRuntimeError(2203)
+        if n < 1 or n > 15:
+            raise SpelRuntimeError(2223, f"Local number {n} out of range (1-15)")
+        if n not in self.locals:
+            raise SpelRuntimeError(2222, f"Local {n} is not defined")
+        del self.locals[n]
+
+    def local_pose(self, n) -> np.ndarray:
+        n = int(n)
+        if n < 0 or n > 15:
+            raise SpelRuntimeError(2223, f"Local number {n} out of range (0-15)")
+        if n not in self.locals:
+            raise SpelRuntimeError(2222, f"Local {n} is not defined")
+        return self.locals[n]
+
+    def base_set(self, pose: np.ndarray):
+        """``Base``: the base frame in the robot's absolute frame. Locals stay relative to the base."""
+        self.base = np.asarray(pose, dtype=np.float64)
+
+    def arch_set(self, n, depart, approach):
+        n = int(n)
+        if n < 0 or n > 6:
+            raise SpelRuntimeError(2271, f"Arch number {n} out of range (0-6)")
+        if depart < 0 or approach < 0:
+            raise SpelRuntimeError(2264, "Arch distances must not be negative")
+        self.arches[n] = (float(depart), float(approach))
+
     # -- points -------------------------------------------------------------------------------------------
     def point(self, n: int) -> Point:
         n = int(n)
@@ -175,6 +312,8 @@ class Controller:
     def pose_in_base(self, p: Point) -> np.ndarray:
         if p.local not in self.locals:
             raise SpelRuntimeError(2222, f"Local {p.local} is not defined")
+        if p.joints is not None:
+            return self.tcp_pose(np.asarray(p.joints, dtype=np.float64))
         return self.locals[p.local] @ p.pose
 
     def target_of(self, p: Point) -> Target:
@@ -182,50 +321,203 @@ class Controller:
             return Target(joints=np.asarray(p.joints, dtype=np.float64))
         return Target(pose=self.pose_in_base(p), config=p.config)
 
+    def _relative_target(self, command: str, p: Point, q_from) -> Target:
+        """BGo/BMove: the point's coordinates added to the current position seen in its local; TGo/TMove: the
+        point as a displacement in the current Tool frame. The current configuration is kept."""
+        cur = self.tcp_pose(q_from)
+        if command in RELATIVE_TOOL:
+            return Target(pose=cur @ pose_from_xyzuvw(*p.coords))
+        L = self.local_pose(p.local)
+        rel = xyzuvw_from_pose(inv_pose(L) @ cur) + np.asarray(p.coords)
+        return Target(pose=L @ pose_from_xyzuvw(*rel))
+
+    def ljm_joints(self, p: Point, q_ref, flag: int = 1) -> np.ndarray:
+        """Joints of point ``p`` with least joint motion from ``q_ref`` (LJM): hand and elbow from the point,
+        the wrist branch and the turns of J4/J6 chosen to move J4 least (flag 1), J5 least (3), J6 least (4),
+        or only the turns with the point's wrist (2). SCARA: the J4 turn nearest to ``q_ref``."""
+        if flag not in (0, 1, 2, 3, 4):
+            raise SpelRuntimeError(2264, f"LJM flag {flag} out of range (0-4)")
+        q_ref = np.asarray(q_ref, dtype=np.float64)
+        T = self.base @ self.pose_in_base(p) @ inv_pose(self.tool_pose)
+        base_cfg = Config(p.config.hand, p.config.elbow, p.config.wrist)
+        wrists = [base_cfg.wrist] if (flag == 2 or self.robot.kind != "6axis") else ["NF", "F"]
+        best, best_cost = None, None
+        for w in wrists:
+            cfg = replace(base_cfg, wrist=w)
+            q, ok = self.robot.solver.solve(T[None], q_ref, cfg, path=False)
+            if not ok[0] or self.robot.out_of_range(q[0]).any():
+                continue
+            d = np.abs(q[0] - q_ref)
+            j = {1: 3, 3: 4, 4: 5}.get(flag)
+            cost = (d[j] if j is not None and j < len(d) else 0.0, float(d.sum()))
+            if best_cost is None or cost < best_cost:
+                best, best_cost = q[0], cost
+        if best is None:
+            raise MotionError(4010, "LJM: the point cannot be reached")
+        return best
+
     # -- trace --------------------------------------------------------------------------------------------
+    def _trace_context(self, motion: int = 0, ecp_pose=None) -> SampleContext:
+        """The trace's context columns: motion index (1-based, 0 = still), Tool, ECP number and position."""
+        if ecp_pose is None:
+            return SampleContext(motion, self.tool)
+        return SampleContext(motion, self.tool, self.ecp, tuple(float(c) for c in ecp_pose[:3, 3]))
+
     def _pose_columns(self, q):
-        return xyzuvw_from_pose(self.robot.fk(q) @ self.tool_pose)
+        return xyzuvw_from_pose(self.tcp_pose(q))
 
     def _record_start(self):
         if self.trace is not None:
             self.trace.append([0], 0, self.q[None], self._pose_columns(self.q[None]))
 
+    @property
+    def pending_ticks(self) -> int:
+        """Samples of a started motion not yet played (the rest of a motion that handed over early)."""
+        return len(self._fq)
+
+    def _play(self, n: int):
+        """Record the first ``n`` future samples (grouped by line and motion) and make the last one current."""
+        if n <= 0:
+            return
+        q, lines, mot = self._fq[:n], self._fline[:n], self._fmotion[:n]
+        if self.trace is not None:
+            cut = np.nonzero((np.diff(lines) != 0) | (np.diff(mot) != 0))[0] + 1
+            for a, b in zip(np.r_[0, cut], np.r_[cut, n]):
+                ticks = np.arange(self.tick + 1 + a, self.tick + 1 + b)
+                m = int(mot[a])
+                self.trace.append(ticks, int(lines[a]), q[a:b], self._pose_columns(q[a:b]),
+                                  self._trace_context(m, self._ecp_of_motion.get(m)))
+        self._q_prev = q[-2].copy() if n >= 2 else self.q.copy()
+        self.q = q[-1].copy()
+        self.tick += n
+        self._fq, self._fline, self._fmotion = self._fq[n:], self._fline[n:], self._fmotion[n:]
+        if not len(self._fq):
+            self._fkind = None
+
     def advance(self, to_tick: int, line: int):
-        """Hold the robot still up to ``to_tick`` (recording the samples)."""
+        """Play the started motion up to ``to_tick``, then hold the robot still up to it (recording samples)."""
+        self._line = line
+        if to_tick > self.tick:
+            self._play(min(to_tick - self.tick, len(self._fq)))
         if to_tick > self.tick:
             if self.trace is not None:
-                self.trace.hold(to_tick, line, self.q, self._pose_columns(self.q[None])[0])
+                self.trace.hold(to_tick, line, self.q, self._pose_columns(self.q[None])[0], self._trace_context())
             self.tick = to_tick
 
+    def finish(self, line: int | None = None):
+        """Play every remaining sample (the end of a run: a motion that handed over still decelerates)."""
+        self._play(len(self._fq))
+
     # -- motion -------------------------------------------------------------------------------------------
-    def motion(self, command: str, targets: list[Point], *, line: int, now_tick: int, ecp: bool = False,
-               rot: bool = False, cp: bool = False) -> int:
-        """Run one motion from ``now_tick``; returns its length in ticks. Refusals raise MotionError after the
-        valid samples are recorded."""
+    def must_wait(self, command: str) -> int:
+        """Ticks a new motion has to wait for the one in progress: 0 when it blends (CP-CP, PTP-PTP)."""
+        if not len(self._fq):
+            return 0
+        return 0 if BLEND_KIND.get(command) == self._fkind else len(self._fq)
+
+    def motion(self, command: str, targets: list, *, line: int, now_tick: int, ecp: bool = False,
+               rot: bool = False, cp: bool = False, limz: float | None = None, arch: int | None = None,
+               ecp_number: int | None = None, ljm: int | None = None, curve: CurveDef | None = None) -> MotionRun:
+        """Start one motion at ``now_tick`` and return it (its samples play as the clock advances).
+
+        Refusals before the motion raise at once; a refusal along the path is in ``run.error`` and the samples
+        up to it are kept (the caller waits for them, then raises).
+        """
         if not self.motor:
             raise MotionError(2559, f"{command.capitalize()}: the motor is off (Motor On first)")
         planner = PLANNERS.get(command)
         if planner is None:
             raise MotionError(3006, f"motion command {command} is not emulated yet")
+        extra = {}
+        if curve is not None:
+            targets, extra = curve.points, dict(closed=curve.closed, naxes=curve.naxes)
+            ecp_number = curve.ecp or None
         ecp_pose = None
-        if ecp:
+        if ecp or ecp_number:
             if command not in ECP_COMMANDS:
                 raise MotionError(3000, f"{command} does not accept ECP")
-            if self.ecp == 0:
+            n = self.ecp if ecp_number is None else ecp_number
+            if n == 0:
                 raise MotionError(2232, "ECP motion needs an ECP selected (ECP n)")
-            ecp_pose = self.ecps[self.ecp]
+            if n not in self.ecps:
+                raise MotionError(2232, f"ECP {n} is not defined")
+            ecp_pose = self.ecps[n]
         self.advance(now_tick, line)
-        req = MotionRequest(command, self.robot, self.q.copy(), [self.target_of(p) for p in targets],
-                            self.tool_pose, self.speeds(), self.dt, ecp=ecp_pose, rot=rot, cp=cp)
+        blend = len(self._fq) > 0
+        q_from = self._fq[-1].copy() if blend else self.q.copy()
+        if command in RELATIVE_LOCAL | RELATIVE_TOOL:
+            tgts = [self._relative_target(command, p, q_from) for p in targets]
+        elif ljm is not None and ljm != 0:
+            tgts = [Target(joints=self.ljm_joints(p, q_from, ljm)) for p in targets]
+        else:
+            tgts = [self.target_of(p) if isinstance(p, Point) else p for p in targets]
+        arch_d = None if arch is None or arch == 7 else self.arches[arch]
+        req = MotionRequest(command, self.robot, q_from, tgts, self.tool_pose, self.speeds(), self.dt,
+                            ecp=ecp_pose, rot=rot, cp=cp, base=None if np.array_equal(self.base, np.eye(4)) else self.base,
+                            limz=self.limz if limz is None else float(limz), arch=arch_d,
+                            keep_config=command in RELATIVE_LOCAL | RELATIVE_TOOL, **extra)
         traj = planner(req)
+        index = len(self.motions) + 1
+        self._ecp_of_motion[index] = ecp_pose
         n = traj.ticks
-        if n:
-            ticks = np.arange(now_tick + 1, now_tick + n + 1)
-            if self.trace is not None:
-                self.trace.append(ticks, line, traj.q, self._pose_columns(traj.q))
-            self.q = traj.q[-1].copy()
-            self.tick = now_tick + n
+        q = traj.q
+        if blend:  # superpose on the rest of the motion in progress: the robot keeps moving at the junction
+            m = len(self._fq)
+            total = max(m, n)
+            base_part = np.vstack([self._fq, np.broadcast_to(self._fq[-1], (total - m, self.robot.n))])
+            if n:
+                new_part = np.vstack([q, np.broadcast_to(q[-1], (total - n, self.robot.n))]) - q_from
+            else:
+                new_part = np.zeros_like(base_part)
+            q = base_part + new_part
+            n = total
+        self._fq = np.asarray(q, dtype=np.float64).reshape(-1, self.robot.n)
+        self._fline = np.full(n, int(line), np.int64)
+        self._fmotion = np.full(n, index, np.int64)
+        self._fkind = BLEND_KIND.get(command, "ptp")
         self.motions.append(MotionRecord(line, command, now_tick, n, traj.length, traj.duration))
-        if traj.error is not None:
-            raise traj.error
-        return n
+        handover = traj.handover if (cp or self.cp_on) and traj.error is None else n
+        run = MotionRun(command, line, now_tick, traj, n, min(max(handover, 1 if n else 0), n), traj.error, index,
+                        blend)
+        self.last_run = run
+        self.js = False
+        self.tillon = False
+        return run
+
+    def stop_run(self, run: MotionRun, at_tick: int, decel=None):
+        """Till: decelerate the motion to a stop from the sample at ``at_tick``; the rest is dropped."""
+        self.advance(at_tick, run.line)
+        k = at_tick - run.start_tick - 1  # index of the sample at at_tick
+        self.tillon = True
+        if k >= run.ticks - 1 or not len(self._fq):
+            return
+        traj = run.traj
+        if k >= 0 and traj.stop is not None and not run.blended:
+            tail = traj.stop(k)
+        else:
+            dmax = self.robot.amax * self.speeds().decel / 100.0
+            tail = joint_stop(np.vstack([self._q_prev[None], self.q[None]]), 1, self._q_prev, self.dt, dmax)
+        self._replace_future(run, tail)
+
+    def sense_stop(self, run: MotionRun, at_tick: int):
+        """Jump ... Sense: the condition held before the descent, so the robot stays above the target."""
+        self.advance(at_tick, run.line)
+        alt = run.traj.sense_alt
+        if alt is None:
+            return
+        k = at_tick - run.start_tick - 1
+        self._replace_future(run, alt[k + 1:])
+        self.js = True
+
+    def _replace_future(self, run: MotionRun, tail):
+        tail = np.asarray(tail, dtype=np.float64).reshape(-1, self.robot.n)
+        self._fq = tail
+        self._fline = np.full(len(tail), run.line, np.int64)
+        self._fmotion = np.full(len(tail), run.index, np.int64)
+        if not len(tail):
+            self._fkind = None
+        run.ticks = self.tick - run.start_tick + len(tail)
+        run.handover = run.ticks
+        rec = self.motions[run.index - 1]
+        rec.ticks = run.ticks
+        rec.duration = run.ticks * self.dt

@@ -39,6 +39,7 @@ ERRORS: dict[int, tuple[str, str]] = {
     2209: ("epson", "Cannot clear the ECP in use"),
     2222: ("epson", "Local coordinate system is not defined"),
     2223: ("epson", "Local number out of range (1-15)"),
+    2228: ("epson", "HomeSet is not defined"),
     2229: ("epson", "Tool number out of range (0-15)"),
     2230: ("epson", "Tool is not defined"),
     2231: ("epson", "ECP number out of range (0-15)"),
@@ -63,11 +64,17 @@ ERRORS: dict[int, tuple[str, str]] = {
     2274: ("epson", "Domain error (Asin)"),
     2275: ("epson", "Domain error (Acos)"),
     2276: ("epson", "Domain error (Sqr)"),
+    2271: ("epson", "Arch number out of range (0-7)"),
     2280: ("epson", "Wait timed out (TMOut)"),
+    2303: ("epson", "Call is not allowed in a parallel processing block"),
+    2304: ("epson", "Xqt is not allowed in a parallel processing block"),
+    2336: ("epson", "Here cannot be used in a motion command with parallel processing"),
     2370: ("epson", "String longer than 255 characters"),
     2380: ("epson", "For...Next Step is 0"),
     2383: ("epson", "Return without GoSub"),
     2386: ("epson", "EResume without OnErr"),
+    2411: ("epson", "Curve: too many points"),
+    2416: ("epson", "Curve is not defined (curve file missing)"),
     2513: ("epson", "Point label is not defined"),
     2532: ("epson", "Cannot calculate the point position because of undefined data"),
     2559: ("epson", "Motor is off"),
@@ -88,10 +95,12 @@ ERRORS: dict[int, tuple[str, str]] = {
     4012: ("project", "Joint speed limit exceeded on a CP path"),
     4013: ("project", "Arc points are collinear or coincident: the circle is not defined"),
     4014: ("project", "Motion command is not supported on this robot"),
+    4016: ("project", "CVMove: the robot is not at the curve's first point"),
     4035: ("project", "Only the tool orientation changes: use ROT"),
     # 7000s: points and files
     7003: ("project", "Point file is malformed"),
     7007: ("epson", "Point is not defined"),
+    7010: ("project", "Trace file is malformed"),
 }
 
 

@@ -1,22 +1,168 @@
-"""Motion statements (Go, Move, Arc, Arc3, Jump..., Pass): evaluate the targets and modifiers, hand them to the
-controller, and wait on the scheduler for the motion's ticks."""
+"""Motion statements (Go, Move, Arc, Arc3, Jump, Jump3, Jump3CP, BGo, BMove, TGo, TMove, CVMove, Pass and the
+joint moves Pulse, JTran, PTran, Home): evaluate the targets and modifiers, start the motion on the controller,
+and wait on the scheduler while it runs.
+
+While a motion runs, the statement (docs/semantics.md, "Motion statements"):
+
+* runs the ``!D n; ...!`` blocks in order, each group at the first tick the motion has done n % of its distance
+  (for Jump/Jump3/Jump3CP: of the span); a Wait inside delays the following items, not the motion;
+* watches ``Till`` (decelerate to a stop, ``TillOn``) at every tick another task may change the I/O;
+* checks ``Sense`` at the tick before Jump's final descent (``JS``);
+* returns when the motion ends, or, with CP, when its deceleration starts (the next motion then blends).
+
+A refusal along the path is raised when the clock reaches the sample where the controller stopped.
+"""
 from __future__ import annotations
 
 from ..errors import SpelRuntimeError
+from ..points import Point
 from ..syntax import ast as A
+from . import values as V
+
+#: Statements a parallel block may not contain (2303/2304).
+_FORBIDDEN = {A.CallStmt: 2303, A.Xqt: 2304}
+
+
+def _clock(interp):
+    ctl = interp.ctl
+    if ctl.clock is None:
+        ctl.clock = lambda: interp.sched.tick
+
+
+def _condition(interp, frame, expr, default, what):
+    """The condition of Till/Sense: the modifier's own expression, or the default set by the statement."""
+    if expr is None:
+        return None
+    if expr is True:
+        if default is None:
+            return None
+        expr = default
+    return lambda: V.truth(interp.eval(expr, frame))
+
+
+def _ljm_flag(interp, frame, m):
+    if m.ljm is None:
+        return None
+    if m.ljm is True:
+        return 1
+    return int(V.number(interp.eval(m.ljm, frame)))
+
+
+def _check_parallel(stmt):
+    for item in stmt.mods.parallel:
+        if item.d is not None and not 0 <= item.d <= 100:
+            raise SpelRuntimeError(2270, f"parallel processing D{item.d:g} out of range (0-100)")
+        if item.stmt is not None:
+            for kind, number in _FORBIDDEN.items():
+                if isinstance(item.stmt, kind):
+                    raise SpelRuntimeError(number)
+            if isinstance(item.stmt, A.Command) and item.stmt.key in ("call", "xqt"):
+                raise SpelRuntimeError(2303 if item.stmt.key == "call" else 2304)
+
+
+def _uses_here(exprs) -> bool:
+    def walk(e):
+        if isinstance(e, A.Name):
+            return e.name.lower() == "here"
+        if isinstance(e, A.Call):
+            return e.name.lower() == "here" or any(walk(a) for a in e.args)
+        for f in ("left", "right", "base", "operand"):
+            sub = getattr(e, f, None)
+            if sub is not None and not isinstance(sub, (str, int, float)) and walk(sub):
+                return True
+        return False
+
+    return any(walk(e) for e in exprs)
 
 
 def exec_motion(interp, stmt: A.Motion, frame):
     m = stmt.mods
-    targets = [interp.eval_point(t, frame) for t in stmt.targets]
-    unsupported = [k for k in ("sync", "ljm", "limz", "till", "find", "sense") if getattr(m, k)]
-    if m.parallel or m.arch is not None or unsupported:
-        what = (unsupported or ["parallel processing" if m.parallel else "C (arch)"])[0]
-        raise SpelRuntimeError(3006, f"{stmt.command.capitalize()} modifier {what} is not emulated yet")
-    ticks = interp.ctl.motion(stmt.command, targets, line=stmt.span.line, now_tick=interp.sched.tick, ecp=m.ecp,
-                              rot=m.rot, cp=m.cp)
-    interp.sched.sleep(ticks)
+    if m.sync:
+        raise SpelRuntimeError(3006, f"{stmt.command.capitalize()} SYNC (multi-robot) is not emulated")
+    if m.find:
+        raise SpelRuntimeError(3006, f"{stmt.command.capitalize()} Find is not emulated yet")
+    if m.parallel:
+        _check_parallel(stmt)
+        if _uses_here(stmt.targets):
+            raise SpelRuntimeError(2336)
+    ctl = interp.ctl
+    curve = None
+    if stmt.command == "cvmove":
+        name = interp.eval(stmt.targets[0], frame)
+        if not isinstance(name, str):
+            raise SpelRuntimeError(2252, "CVMove needs a curve name")
+        curve = ctl.curves.get(name.lower())
+        if curve is None:
+            raise SpelRuntimeError(2416, f"Curve {name!r} is not defined")
+        targets = []
+    else:
+        targets = [interp.eval_point(t, frame) for t in stmt.targets]
+    kw = dict(ecp=m.ecp, rot=m.rot, cp=m.cp, arch=m.arch, ljm=_ljm_flag(interp, frame, m), curve=curve)
+    if m.limz is not None:
+        kw["limz"] = float(V.number(interp.eval(m.limz, frame)))
+        if stmt.command != "jump":
+            kw.pop("limz")  # LimZ has no effect on Jump3/Jump3CP
+    run_motion(interp, frame, stmt.command, targets, stmt.span.line, till=m.till, sense=m.sense,
+               parallel=m.parallel, **kw)
+
+
+def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, parallel=(), **kw):
+    """Start a motion and wait for it as the module docstring says."""
+    _clock(interp)
+    ctl, sched = interp.ctl, interp.sched
+    wait = ctl.must_wait(command)
+    if wait:
+        sched.sleep(wait)
+    run = ctl.motion(command, targets, line=line, now_tick=sched.tick, **kw)
+    till_cond = _condition(interp, frame, till, ctl.till_default, "Till")
+    sense_cond = _condition(interp, frame, sense, ctl.sense_default, "Sense") if command == "jump" else None
+
+    def wait_motion(tick):
+        """Wait until ``tick`` (within the motion); a Till condition seen on the way stops the motion."""
+        while sched.tick < min(tick, run.end_tick):
+            if till_cond is not None and not ctl.tillon:
+                if sched.wait_until(till_cond, min(tick, run.end_tick) - sched.tick):
+                    ctl.stop_run(run, sched.tick)
+                    continue
+                return
+            sched.sleep_until(min(tick, run.end_tick))
+
+    if sense_cond is not None and run.traj.sense_index is not None:
+        k = run.start_tick + run.traj.sense_index
+        wait_motion(k)
+        if not ctl.tillon and sched.tick == k and sense_cond():
+            ctl.sense_stop(run, k)
+    if parallel:
+        items = list(parallel)
+        if items and items[0].d is None:
+            items.insert(0, A.ParallelItem(0.0, None))
+        for item in items:
+            if item.d is not None:
+                wait_motion(run.tick_of_progress(item.d / 100.0))
+                ctl.advance(sched.tick, line)
+            else:
+                interp.exec_stmt(item.stmt, frame)
+    wait_motion(run.start_tick + run.handover)
+    if run.error is not None:
+        sched.sleep_until(max(sched.tick, run.end_tick))
+        ctl.advance(sched.tick, line)
+        raise run.error
+    if run.handover >= run.ticks:
+        ctl.advance(sched.tick, line)
 
 
 def exec_pass(interp, stmt: A.Pass, frame):
-    raise SpelRuntimeError(3006, "Pass is not emulated yet")
+    targets = []
+    for a in stmt.args:
+        if a is None:
+            continue
+        targets.append(interp.eval_point(a, frame))
+    if not targets:
+        raise SpelRuntimeError(2264, "Pass needs at least one point")
+    run_motion(interp, frame, "pass", targets, stmt.span.line)
+
+
+def joint_move(interp, frame, stmt, joints, command="go"):
+    """Pulse, JTran, PTran, Home: a PTP move to joint values (deg, mm)."""
+    p = Point(joints=tuple(float(j) for j in joints))
+    run_motion(interp, frame, command, [p], stmt.span.line)

@@ -7,7 +7,7 @@ sampled at ``k * dt`` from the motion's start (k = 1..N, N = ceil(T / dt); the l
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import astuple, dataclass, field, replace
 
 import numpy as np
 
@@ -21,7 +21,12 @@ FLIP_JUMP = 30.0
 
 @dataclass(frozen=True)
 class Speeds:
-    """Motion parameters in force (already capped by Power Low): PTP in % of max, CP in mm/s and deg/s."""
+    """Motion parameters in force (already capped by Power Low): PTP in % of max, CP in mm/s and deg/s.
+
+    The ``*_depart`` / ``*_approach`` values are the extra arguments of ``Speed s, depart, approach``,
+    ``Accel a, d, departA, departD, approA, approD``, ``SpeedS`` and ``AccelS``: Jump uses the PTP ones for its
+    vertical moves, Jump3/Jump3CP the CP ones for their depart and approach lines.
+    """
 
     speed: float = 5.0  # % of each joint's max speed (PTP)
     accel: float = 10.0  # % of each joint's max acceleration
@@ -32,6 +37,31 @@ class Speeds:
     speedr: float = 50.0  # deg/s (CP with ROT)
     accelr: float = 200.0  # deg/s^2
     decelr: float = 200.0
+    speed_depart: float = 5.0
+    speed_approach: float = 5.0
+    accel_depart: float = 10.0
+    decel_depart: float = 10.0
+    accel_approach: float = 10.0
+    decel_approach: float = 10.0
+    speeds_depart: float = 50.0
+    speeds_approach: float = 50.0
+    accels_depart: float = 200.0
+    decels_depart: float = 200.0
+    accels_approach: float = 200.0
+    decels_approach: float = 200.0
+
+    def capped(self, caps: "Speeds") -> "Speeds":
+        """Each value limited to the one in ``caps`` (Power Low)."""
+        return Speeds(*(min(a, b) for a, b in zip(astuple(self), astuple(caps))))
+
+    def depart(self) -> "Speeds":
+        """The values a Jump/Jump3 depart uses (PTP: Speed's 2nd, Accel's 3rd/4th; CP: SpeedS's 2nd...)."""
+        return replace(self, speed=self.speed_depart, accel=self.accel_depart, decel=self.decel_depart,
+                       speeds=self.speeds_depart, accels=self.accels_depart, decels=self.decels_depart)
+
+    def approach(self) -> "Speeds":
+        return replace(self, speed=self.speed_approach, accel=self.accel_approach, decel=self.decel_approach,
+                       speeds=self.speeds_approach, accels=self.accels_approach, decels=self.decels_approach)
 
 
 @dataclass(frozen=True)
@@ -52,15 +82,25 @@ class MotionRequest:
     tool: np.ndarray  # flange -> TCP
     speeds: Speeds
     dt: float
-    ecp: np.ndarray | None = None  # ECP pose in robot coordinates, for ECP motion
+    ecp: np.ndarray | None = None  # ECP pose in base coordinates, for ECP motion
     rot: bool = False
     cp: bool = False
+    base: np.ndarray | None = None  # Base frame in the robot's absolute frame (None = identity)
+    limz: float = 0.0  # Jump: Z of the horizontal part (base coordinates, mm)
+    arch: tuple | None = None  # Jump/Jump3: (depart, approach) arch distances in mm, None = gate (C7)
+    keep_config: bool = False  # relative motions and Cartesian moves keep the current configuration
+    closed: bool = False  # CVMove: a closed curve
+    naxes: int = 6  # CVMove: the Curve's number of axes (2, 3, 4, 6)
 
     def flange_from_tcp(self, T):
-        return np.asarray(T) @ inv_pose(self.tool)
+        """Tool 0 poses (robot frame) for TCP poses in base coordinates."""
+        F = np.asarray(T) @ inv_pose(self.tool)
+        return F if self.base is None else self.base @ F
 
     def tcp_from_joints(self, q):
-        return self.robot.fk(q) @ self.tool
+        """TCP poses in base coordinates for joints."""
+        T = self.robot.fk(q) @ self.tool
+        return T if self.base is None else inv_pose(self.base) @ T
 
 
 @dataclass
@@ -74,10 +114,30 @@ class Trajectory:
     length: float = 0.0  # mm of the controlled point's path (CP), or 0
     error: MotionError | None = None
     path: np.ndarray | None = None  # (N, 3) positions of the controlled point (TCP or ECP-in-part)
+    #: (N,) fraction of the motion done at each sample, for ``!D n!`` (Jump: of the span; -1 before it)
+    progress: np.ndarray | None = None
+    #: (N,) distance (mm) the controlled point has travelled at each sample (arch timing of Jump3)
+    travel: np.ndarray | None = None
+    #: ``stop(k) -> (M, n)``: samples of a decelerate-to-stop that begins after sample k (Till)
+    stop: object = None
+    #: sample index at which Jump's final descent starts (Sense), and the samples if the descent is skipped
+    sense_index: int | None = None
+    sense_alt: np.ndarray | None = None
+    q_start: np.ndarray | None = None
+    dt: float = 0.0
 
     @property
     def ticks(self) -> int:
         return len(self.q)
+
+    @property
+    def handover(self) -> int:
+        """Sample count after which CP On lets the next statement run (deceleration begins), at least 1."""
+        n = self.ticks
+        if n == 0:
+            return 0
+        k = int(math.ceil(self.decel_start / self.dt - 1e-9)) if self.dt > 0 else n
+        return max(1, min(n, k))
 
 
 def sample_times(duration: float, dt: float) -> np.ndarray:
@@ -124,6 +184,51 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
 
 
 def finish(traj_q, q_start, robot, dt, cp, **kw) -> Trajectory:
-    """Check a joint path and cut it at the first refusal."""
+    """Check a joint path and cut it at the first refusal (the per-sample arrays are cut alike)."""
     k, err = check_joint_path(robot, q_start, traj_q, dt, cp)
-    return Trajectory(q=traj_q[:k], error=err, kind="cp" if cp else "ptp", **kw)
+    for key in ("path", "progress", "travel"):
+        if kw.get(key) is not None:
+            kw[key] = kw[key][:k]
+    return Trajectory(q=traj_q[:k], error=err, kind="cp" if cp else "ptp", q_start=np.asarray(q_start), dt=dt, **kw)
+
+
+def decel_distances(prof, t_k: float, dt: float) -> np.ndarray:
+    """Distances along a profile of a stop that begins at time ``t_k``: speed falls at the profile's
+    deceleration from its value at ``t_k`` to 0 (Till: decelerate to a stop on the path)."""
+    x0 = float(prof.pos(t_k))
+    v0 = float(prof.vel(t_k))
+    if v0 <= 0:
+        return np.zeros(0)
+    T = v0 / prof.d
+    tau = sample_times(T, dt)
+    x = x0 + v0 * tau - 0.5 * prof.d * tau * tau
+    return np.minimum(x, prof.distance)
+
+
+def joint_stop(q, k: int, q_start, dt: float, dmax) -> np.ndarray:
+    """Samples of a stop that begins after sample k of a joint path: each joint keeps its direction and
+    decelerates linearly, all reaching zero speed together within the deceleration limits ``dmax``."""
+    prev = q[k - 1] if k >= 1 else q_start
+    v = (q[k] - prev) / dt
+    with np.errstate(divide="ignore", invalid="ignore"):
+        T = float(np.max(np.where(np.abs(v) > 0, np.abs(v) / np.asarray(dmax), 0.0)))
+    if T <= 0:
+        return np.zeros((0, q.shape[1]))
+    tau = sample_times(T, dt)
+    return q[k] + np.outer(tau - tau * tau / (2.0 * T), v)
+
+
+def time_at(prof, x: float) -> float:
+    """Time at which a trapezoid profile has covered distance ``x`` (clamped to [0, duration])."""
+    x = min(max(float(x), 0.0), prof.distance)
+    if prof.distance == 0 or x <= 0:
+        return 0.0
+    vp, ta, tc = prof.peak, prof.t_acc, prof.t_cruise
+    xa = 0.5 * prof.a * ta * ta
+    xc = xa + vp * tc
+    if x <= xa:
+        return math.sqrt(2.0 * x / prof.a)
+    if x <= xc:
+        return ta + (x - xa) / vp
+    rem = max(prof.distance - x, 0.0)
+    return prof.duration - math.sqrt(2.0 * rem / prof.d)

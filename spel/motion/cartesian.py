@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import MotionError
 from ..kinematics.frames import inv_pose, make_pose, rotation_angle_deg, slerp
-from .base import MotionRequest, Trajectory, finish, sample_times
+from .base import MotionRequest, Trajectory, decel_distances, finish, sample_times
 from .paths import CirclePath, LinePath
 from .profiles import Trapezoid
 
@@ -49,49 +49,64 @@ def _controlled_frames(req: MotionRequest) -> list[np.ndarray]:
 
 
 def plan_cartesian(req: MotionRequest) -> Trajectory:
-    # the target itself must be reachable from the start configuration before anything moves
-    end = req.targets[-1].pose
-    q_end, ok = req.robot.solver.solve(req.flange_from_tcp(end)[None], req.q0, None, path=False)
-    if not ok[0]:
-        raise MotionError(4010, "Target cannot be reached: no inverse kinematics solution")
     frames = _controlled_frames(req)
     pos = [F[:3, 3] for F in frames]
     kind = req.command
-    if kind == "move":
-        path = LinePath(pos[0], pos[1])
+    if kind in ("move", "bmove", "tmove"):
+        path = LinePath(pos[0], pos[-1])
     elif kind == "arc" and req.ecp is None:
         path = _HorizontalArc(*pos)
     else:  # arc3, or arc with an ECP: the 3-D circle through the three contacts
         path = CirclePath.through(*pos)
     R0, R1 = frames[0][:3, :3], frames[-1][:3, :3]
+    return plan_cp_path(req, path, lambda s: slerp(R0, R1, s), rotation_angle_deg(R0, R1))
+
+
+def plan_cp_path(req: MotionRequest, path, orient, angle: float) -> Trajectory:
+    """The CP time law on a path of the controlled point.
+
+    ``path.length`` (mm) and ``path.at(s)`` give positions for fractions s of the path; ``orient(s)`` gives the
+    rotations and ``angle`` (deg) the total orientation change. Without ROT the trapezoid runs over the length at
+    SpeedS/AccelS; with ROT over the angle at SpeedR/AccelR. The target must be reachable from the start
+    configuration before anything moves (4010); errors along the path cut the samples (see ``finish``).
+    """
+    end = req.targets[-1].pose
+    q_end, ok = req.robot.solver.solve(req.flange_from_tcp(end)[None], req.q0, None, path=False)
+    if not ok[0]:
+        raise MotionError(4010, "Target cannot be reached: no inverse kinematics solution")
     length = path.length
-    angle = rotation_angle_deg(R0, R1)
     sp = req.speeds
     if req.rot:
         if angle < MIN_ANGLE:
             raise MotionError(4035, "ROT given but the orientation does not change")
         prof = Trapezoid(angle, sp.speedr, sp.accelr, sp.decelr)
-        total = angle
     else:
         if length < MIN_LENGTH and angle >= MIN_ANGLE:
             raise MotionError(4035, "Only the tool orientation changes: use ROT (SpeedR/AccelR)")
         prof = Trapezoid(length, sp.speeds, sp.accels, sp.decels)
-        total = length
+    total = prof.distance
+
+    def joints_at(s, q_ref, last_is_target):
+        p = path.at(s)
+        F = make_pose(orient(s), p)
+        tcp = req.ecp @ inv_pose(F) if req.ecp is not None else F  # O_H_K = O_H_T (K_H_T)^-1
+        if last_is_target and len(tcp):
+            tcp[-1] = end
+        q, _ = req.robot.solver.solve(req.flange_from_tcp(tcp), q_ref, None, path=True)
+        return q, p
+
     t = sample_times(prof.duration, req.dt)
     s = prof.pos(t) / total if total > 0 else np.ones_like(t)
     if len(s):
         s[-1] = 1.0
-    p = path.at(s)
-    R = slerp(R0, R1, s)
-    F = make_pose(R, p)
-    if req.ecp is not None:
-        tcp = req.ecp @ inv_pose(F)  # O_H_K = O_H_T (K_H_T)^-1
-        if len(tcp):
-            tcp[-1] = req.targets[-1].pose
-    else:
-        tcp = F
-        if len(tcp):
-            tcp[-1] = req.targets[-1].pose
-    q, _ = req.robot.solver.solve(req.flange_from_tcp(tcp), req.q0, None, path=True)
+    q, p = joints_at(s, req.q0, True)
+
+    def stop(k):
+        x = decel_distances(prof, float(t[k]), req.dt)
+        if len(x) == 0 or total <= 0:
+            return np.zeros((0, req.robot.n))
+        qs, _ = joints_at(x / total, q[k], False)
+        return qs
+
     return finish(q, req.q0, req.robot, req.dt, cp=True, duration=prof.duration, decel_start=prof.decel_start,
-                  length=length, path=p)
+                  length=length, path=p, progress=s.copy(), travel=s * length, stop=stop)

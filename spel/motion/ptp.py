@@ -1,11 +1,12 @@
-"""PTP motion (Go and friends): joints interpolated on one normalised trapezoid, all starting and stopping
-together; the lead axis reaches Speed % of its maximum speed (docs/semantics.md, "PTP time law")."""
+"""PTP motion (Go, BGo, TGo, Pulse, JTran, PTran, Home and the spans of Jump/Jump3/Pass): joints interpolated
+on one normalised trapezoid, all starting and stopping together; the lead axis reaches Speed % of its maximum
+speed (docs/semantics.md, "PTP time law")."""
 from __future__ import annotations
 
 import numpy as np
 
 from ..errors import MotionError
-from .base import MotionRequest, Trajectory, check_joint_path, finish, sample_times
+from .base import MotionRequest, Trajectory, check_joint_path, finish, joint_stop, sample_times
 from .profiles import normalised_ptp
 
 
@@ -13,22 +14,40 @@ def target_joints(req: MotionRequest, target) -> np.ndarray:
     """Joint values of a target: its own joints, or IK of its pose on its configuration (current flags fill in)."""
     if target.joints is not None:
         return np.asarray(target.joints, dtype=np.float64)
-    q, ok = req.robot.solver.solve(req.flange_from_tcp(target.pose)[None], req.q0, target.config, path=False)
+    q, ok = req.robot.solver.solve(req.flange_from_tcp(target.pose)[None], req.q0,
+                                   None if req.keep_config else target.config, path=False)
     if not ok[0]:
         raise MotionError(4010, "Target cannot be reached: no inverse kinematics solution")
     return q[0]
 
 
-def plan_ptp(req: MotionRequest) -> Trajectory:
-    q1 = target_joints(req, req.targets[-1])
+def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
+    """The PTP time law from ``req.q0`` to joints ``q1`` (checked against the joint range first)."""
     k, err = check_joint_path(req.robot, req.q0, q1[None], req.dt, cp=False)
     if err is not None:
         raise err
     r, sp = req.robot, req.speeds
     delta = q1 - req.q0
-    prof = normalised_ptp(delta, r.vmax * sp.speed / 100.0, r.amax * sp.accel / 100.0, r.amax * sp.decel / 100.0)
+    dmax = r.amax * sp.decel / 100.0
+    prof = normalised_ptp(delta, r.vmax * sp.speed / 100.0, r.amax * sp.accel / 100.0, dmax)
     t = sample_times(prof.duration, req.dt)
-    q = req.q0 + np.outer(prof.pos(t), delta)
+    s = prof.pos(t)
+    if len(s):
+        s[-1] = 1.0
+    q = req.q0 + np.outer(s, delta)
     if len(q):
-        q[-1] = q1
-    return finish(q, req.q0, r, req.dt, cp=False, duration=prof.duration, decel_start=prof.decel_start)
+        q[-1] = q1  # exactly the target (q0 + (q1 - q0) may differ from q1 in the last bit)
+    p0 = req.tcp_from_joints(req.q0)[:3, 3]
+    p1 = req.tcp_from_joints(q1)[:3, 3]
+    chord = float(np.linalg.norm(p1 - p0))
+    q_start = req.q0.copy()
+
+    def stop(k_idx):
+        return joint_stop(q, k_idx, q_start, req.dt, dmax)
+
+    return finish(q, req.q0, r, req.dt, cp=False, duration=prof.duration, decel_start=prof.decel_start,
+                  progress=s.copy(), travel=s * chord, stop=stop, length=chord)
+
+
+def plan_ptp(req: MotionRequest) -> Trajectory:
+    return plan_joint_move(req, target_joints(req, req.targets[-1]))
