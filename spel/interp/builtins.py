@@ -315,7 +315,7 @@ def _fmtstr(interp, x, fmt):
 @values_fn("tmr", n=(0, 1))
 def _tmr(interp, k=0):
     k = int(num(k))
-    start = interp.timers.get(k, 0) if hasattr(interp, "timers") else 0
+    start = interp.timers.get(k, 0)
     return (interp.sched.tick - start) * interp.dt
 
 
@@ -607,3 +607,26 @@ def assign_call(interp, target: A.Call, value, frame):
         interp.ctl.set_point(n, replace(p.with_coord(key[1], float(num(value))), config=p.config))
         return
     raise SpelRuntimeError(3004, f"{target.name} is not an array (cannot assign to it)")
+
+
+@values_fn("pallet", n=(2, 3))
+def _pallet_fn(interp, n, i, row=None):
+    """``Pallet(n, i)`` (i from 1) or ``Pallet(n, column, row)``."""
+    from .commands import pallet_point
+
+    return pallet_point(interp, int(num(n)), int(num(i)), None if row is None else int(num(row)))
+
+
+@raw_fn("eof")
+def _eof(interp, args, frame, node):
+    """``Eof(n)``: True when file #n has nothing more to read."""
+    if len(args) != 1:
+        raise SpelRuntimeError(2264, "Eof takes one file number")
+    n = int(num(interp.eval(args[0].expr if isinstance(args[0], A.Port) else args[0], frame)))
+    f = interp.files.get(n)
+    if f is None:
+        raise SpelRuntimeError(2264, f"file #{n} is not open")
+    pos = f.tell()
+    more = f.read(1)
+    f.seek(pos)
+    return more == ""

@@ -169,8 +169,6 @@ def _memout(interp, frame, stmt):
 @command("tmreset")
 def _tmreset(interp, frame, stmt):
     vals = _values(interp, frame, stmt, 0, 1)
-    if not hasattr(interp, "timers"):
-        interp.timers = {}
     interp.timers[int(_num(vals[0])) if vals else 0] = interp.sched.tick
 
 
@@ -221,40 +219,298 @@ def xqt_statement(interp, frame, stmt: A.Xqt):
     fn = interp.program.functions.get(name.lower())
     if fn is None:
         raise SpelRuntimeError(3002, f"Function {name} is not defined")
-    values = [interp.eval(a, frame) for a in fargs]
+    spawn_function(interp, number, fn, [interp.eval(a, frame) for a in fargs], stmt.span)
+
+
+def spawn_function(interp, number, fn, values, span):
+    """Start ``fn(values)`` as a new task (Xqt, Trap Xqt); it first runs when the current task waits."""
 
     def body(task):
         from .interpreter import TaskErrorState
 
         interp.errors[task.number] = TaskErrorState()
-        interp.call_function(fn, values, None, stmt.span, values=True)
+        interp.call_function(fn, values, None, span, values=True)
 
     interp.sched.spawn(number, fn.name, body)
 
 
 def port_write(interp, port, text):
-    if isinstance(port, tuple):
-        port = port[1]
-    files = getattr(interp, "files", {})
-    f = files.get(int(_num(port)))
+    n = _port_number(port)
+    f = _files(interp).get(n)
     if f is None:
-        raise SpelRuntimeError(2264, f"port #{port} is not open")
+        raise SpelRuntimeError(2264, f"port #{n} is not open (WOpen/AOpen \"file\" As #{n} first)")
     f.write(text)
 
 
 def input_statement(interp, frame, stmt: A.Input):
+    """``Input a, b$`` (stdin), ``Input #n, a, b$`` (a file), ``Line Input [#n,] s$``.
+
+    Input reads a line and splits it at commas, one field per variable, reading further lines while
+    variables remain; Line Input takes the whole line into one string."""
     args = list(stmt.args)
+    port = None
     if args and isinstance(args[0], A.Port):
-        raise SpelRuntimeError(3006, "Input # from files and ports is not emulated yet")
-    for target in args:
+        port, args = interp.eval(args[0].expr, frame), args[1:]
+    if not args:
+        raise SpelRuntimeError(2264, "Input needs a variable")
+
+    def read_line():
+        if port is not None:
+            return port_read_line(interp, port)
         line = interp.inp.readline()
         if line == "":
             raise SpelRuntimeError(2264, "Input: no more input (end of file)")
-        line = line.rstrip("\r\n")
-        var = interp.reference(target, frame)
-        if var is not None and var.type == "string":
-            interp.assign(target, line, frame)
-        else:
-            from .builtins import FUNCTIONS
+        return line.rstrip("\r\n")
 
-            interp.assign(target, FUNCTIONS["val"](interp, [A.Str(stmt.span, line)], frame, stmt), frame)
+    if stmt.line:
+        if len(args) != 1:
+            raise SpelRuntimeError(2264, "Line Input takes one string variable")
+        _store_input(interp, frame, args[0], read_line(), whole=True)
+        return
+    fields: list[str] = []
+    for target in args:
+        if not fields:
+            fields = read_line().split(",")
+        _store_input(interp, frame, target, fields.pop(0))
+
+
+def _store_input(interp, frame, target, text, whole=False):
+    var = interp.reference(target, frame)
+    if var is None:
+        raise SpelRuntimeError(3004, "Input: the target must be a declared variable")
+    if var.type == "string":
+        interp.assign(target, text if whole else text.strip(), frame)
+    else:
+        from .builtins import FUNCTIONS
+
+        interp.assign(target, FUNCTIONS["val"](interp, [A.Str(None, text)], frame, None), frame)
+
+
+# ---- tasks: Halt, Resume, Quit, Signal, WaitSig, SyncLock, SyncUnlock --------------------------------------
+def _task_arg(interp, frame, stmt, name):
+    """The task a task-control command names: a number, or ``All`` (returns None for All)."""
+    if len(stmt.args) != 1 or stmt.args[0] is None:
+        raise SpelRuntimeError(2264, f"{name} takes one task number (or All)")
+    a = stmt.args[0]
+    if isinstance(a, A.Name) and a.key == "all" and interp.lookup(a.name, frame) is None:
+        return None
+    if isinstance(a, A.Name) and interp.lookup(a.name, frame) is None and interp.program.functions.get(a.key):
+        # Halt/Quit by function name: the task running that function
+        for t in sorted(interp.sched.tasks.values(), key=lambda t: t.number):
+            if t.name.lower() == a.key and t.state != "done":
+                return t
+        raise SpelRuntimeError(2264, f"{name}: no task runs {a.name}")
+    return interp.sched.task_of(int(_num(interp.eval(a, frame), "task number")))
+
+
+@command("halt")
+def _halt(interp, frame, stmt):
+    t = _task_arg(interp, frame, stmt, "Halt")
+    if t is None:
+        raise SpelRuntimeError(2264, "Halt takes one task number")
+    interp.sched.halt(t)
+
+
+@command("resume")
+def _resume(interp, frame, stmt):
+    t = _task_arg(interp, frame, stmt, "Resume")
+    tasks = [t] if t is not None else list(interp.sched.tasks.values())
+    for task in tasks:
+        interp.sched.resume(task)
+
+
+@command("quit")
+def _quit(interp, frame, stmt):
+    """``Quit n`` ends task n; ``Quit All`` ends every task, the one executing it last."""
+    t = _task_arg(interp, frame, stmt, "Quit")
+    me = interp.task
+    if t is not None:
+        interp.sched.quit(t)
+        return
+    for task in sorted(interp.sched.tasks.values(), key=lambda t: t.number):
+        if task is not me and task.state != "done":
+            interp.sched.quit(task)
+    interp.sched.quit(me)
+
+
+def _signal_no(v):
+    n = int(_num(v, "signal number"))
+    if not 0 <= n <= 63:
+        raise SpelRuntimeError(2264, f"signal number {n} out of range (0-63)")
+    return n
+
+
+@command("signal")
+def _signal(interp, frame, stmt):
+    (n,) = _values(interp, frame, stmt, 1, 1)
+    n = _signal_no(n)
+    interp.sched.signals[n] = interp.sched.signals.get(n, 0) + 1
+
+
+def _timeout_ticks(interp, v):
+    t = _num(v, "timeout")
+    if t < 0:
+        raise SpelRuntimeError(2266, f"timeout {t:g} is negative")
+    return int(round(t / interp.dt))
+
+
+@command("waitsig")
+def _waitsig(interp, frame, stmt):
+    """Wait for a Signal sent after WaitSig starts; with a timeout, TW tells whether it expired."""
+    vals = _values(interp, frame, stmt, 1, 2)
+    n = _signal_no(vals[0])
+    sched = interp.sched
+    seen = sched.signals.get(n, 0)
+    timeout = _timeout_ticks(interp, vals[1]) if len(vals) > 1 and vals[1] is not None else NEVER
+    ok = sched.wait_until(lambda: sched.signals.get(n, 0) > seen, timeout)
+    interp.task.timed_out = not ok
+
+
+@command("synclock")
+def _synclock(interp, frame, stmt):
+    vals = _values(interp, frame, stmt, 1, 2)
+    k = int(_num(vals[0], "lock number"))
+    if not 0 <= k <= 63:
+        raise SpelRuntimeError(2264, f"SyncLock number {k} out of range (0-63)")
+    sched, me = interp.sched, interp.task
+    timeout = _timeout_ticks(interp, vals[1]) if len(vals) > 1 and vals[1] is not None else NEVER
+    if sched.locks.get(k) == me.number:
+        interp.task.timed_out = False
+        return
+    ok = sched.wait_until(lambda: k not in sched.locks, timeout)
+    me.timed_out = not ok
+    if ok:
+        sched.locks[k] = me.number
+
+
+@command("syncunlock")
+def _syncunlock(interp, frame, stmt):
+    (k,) = _values(interp, frame, stmt, 1, 1)
+    k = int(_num(k, "lock number"))
+    owner = interp.sched.locks.get(k)
+    if owner != interp.task.number:
+        raise SpelRuntimeError(2264, f"SyncUnlock {k}: the lock is not held by this task")
+    del interp.sched.locks[k]
+
+
+# ---- files: WOpen/ROpen/AOpen/UOpen "name" As #n, Close #n (Print #, Input #, Line Input # use them) -------
+def _port_number(v) -> int:
+    if isinstance(v, tuple) and v and v[0] == "port":
+        v = v[1]
+    return int(_num(v, "file number"))
+
+
+def _open(mode):
+    def handler(interp, frame, stmt):
+        if len(stmt.args) != 1 or stmt.args[0] is None or stmt.as_arg is None:
+            raise SpelRuntimeError(2264, f'{stmt.name} "file" As #n')
+        name = interp.eval(stmt.args[0], frame)
+        if not isinstance(name, str):
+            raise SpelRuntimeError(2252, f"{stmt.name} needs a file name")
+        n = _port_number(interp.eval(stmt.as_arg, frame))
+        files = _files(interp)
+        if n in files:
+            raise SpelRuntimeError(2264, f"file number #{n} is already open")
+        path = _resolve_file(interp, name)
+        try:
+            files[n] = open(path, mode, encoding="utf-8", newline="")
+        except OSError as exc:
+            raise SpelRuntimeError(7003 if mode == "r" else 2264,
+                                   f"{stmt.name} {name}: {exc.strerror or exc}") from None
+
+    return handler
+
+
+for _name, _mode in (("wopen", "w"), ("ropen", "r"), ("aopen", "a"), ("uopen", "r+"), ("bopen", "r+")):
+    COMMANDS[_name] = _open(_mode)
+
+
+def _files(interp) -> dict:
+    files = getattr(interp, "files", None)
+    if files is None:
+        files = interp.files = {}
+    return files
+
+
+@command("close")
+def _close(interp, frame, stmt):
+    if len(stmt.args) != 1 or stmt.args[0] is None:
+        raise SpelRuntimeError(2264, "Close #n")
+    n = _port_number(interp.eval(stmt.args[0], frame))
+    f = _files(interp).pop(n, None)
+    if f is None:
+        raise SpelRuntimeError(2264, f"file #{n} is not open")
+    f.close()
+
+
+def close_all_files(interp):
+    for f in _files(interp).values():
+        try:
+            f.close()
+        except OSError:
+            pass
+    _files(interp).clear()
+
+
+def port_read_line(interp, port) -> str:
+    f = _files(interp).get(_port_number(port))
+    if f is None:
+        raise SpelRuntimeError(2264, f"port #{_port_number(port)} is not open")
+    line = f.readline()
+    if line == "":
+        raise SpelRuntimeError(2264, f"Input #{_port_number(port)}: end of file")
+    return line.rstrip("\r\n")
+
+
+# ---- pallets -------------------------------------------------------------------------------------------------
+@command("pallet")
+def _pallet(interp, frame, stmt):
+    """``Pallet [Outside,] n, Pi, Pj, Pk [, Pm], columns, rows`` (reference §2.3)."""
+    args = list(stmt.args)
+    outside = False
+    if args and isinstance(args[0], A.Name) and args[0].key == "outside" and interp.lookup("outside", frame) is None:
+        outside, args = True, args[1:]
+    if len(args) not in (6, 7) or any(a is None for a in args):
+        raise SpelRuntimeError(2264, "Pallet [Outside,] n, Pi, Pj, Pk [, Pm], columns, rows")
+    n = int(_num(interp.eval(args[0], frame), "pallet number"))
+    if not 0 <= n <= 15:
+        raise SpelRuntimeError(2237, f"Pallet number {n} out of range (0-15)")
+    corners = [interp.eval_point(a, frame) for a in args[1:-2]]
+    cols = int(_num(interp.eval(args[-2], frame), "columns"))
+    rows = int(_num(interp.eval(args[-1], frame), "rows"))
+    if cols < 1 or rows < 1 or cols * rows >= 32767:
+        raise SpelRuntimeError(2264, f"Pallet {n}: {cols} x {rows} is not a valid grid")
+    pallets = getattr(interp, "pallets", None)
+    if pallets is None:
+        pallets = interp.pallets = {}
+    pallets[n] = (corners, cols, rows, outside)
+
+
+def pallet_point(interp, n: int, col: int, row: int | None = None) -> Point:
+    """Point ``i`` (``row`` None: numbered from 1 along Pi->Pj, then the next row) or (col, row) of pallet n."""
+    if not 0 <= n <= 15:
+        raise SpelRuntimeError(2237, f"Pallet number {n} out of range (0-15)")
+    pal = getattr(interp, "pallets", {}).get(n)
+    if pal is None:
+        raise SpelRuntimeError(2238, f"Pallet {n} is not defined")
+    corners, cols, rows, outside = pal
+    if row is None:
+        i = col
+        if i < 1 or (i > cols * rows and not outside):
+            raise SpelRuntimeError(2264, f"Pallet({n}, {i}): index out of range (1-{cols * rows})")
+        col, row = (i - 1) % cols + 1, (i - 1) // cols + 1
+    elif not outside and not (1 <= col <= cols and 1 <= row <= rows):
+        raise SpelRuntimeError(2264, f"Pallet({n}, {col}, {row}): outside the {cols} x {rows} grid")
+    a = (col - 1) / (cols - 1) if cols > 1 else 0.0
+    b = (row - 1) / (rows - 1) if rows > 1 else 0.0
+    pi, pj, pk = (c.coords[:3] for c in corners[:3])
+    if len(corners) == 4:
+        pm = corners[3].coords[:3]
+        xyz = [(1 - a) * (1 - b) * i_ + a * (1 - b) * j_ + (1 - a) * b * k_ + a * b * m_
+               for i_, j_, k_, m_ in zip(pi, pj, pk, pm)]
+    else:
+        xyz = [i_ + a * (j_ - i_) + b * (k_ - i_) for i_, j_, k_ in zip(pi, pj, pk)]
+    first = corners[0]
+    from dataclasses import replace
+
+    return replace(first, coords=tuple(float(v) for v in xyz) + tuple(first.coords[3:]), joints=None, label=None)

@@ -117,6 +117,10 @@ class Interpreter:
         self._print_pending: dict[int, bool] = {}
         from . import robot_commands  # noqa: F401 - registers the robot commands
         from .builtins import FUNCTIONS
+        self.traps: dict[int, tuple] = {}  # Trap n -> (task, frame, condition, action, target, span)
+        self.pallets: dict[int, tuple] = {}  # Pallet n -> (corners, columns, rows, outside)
+        self.files: dict[int, object] = {}  # WOpen/ROpen ... As #n -> open file
+        self.timers: dict[int, int] = {}  # TmReset n -> tick
         from .commands import COMMANDS
 
         self.functions = FUNCTIONS
@@ -138,6 +142,7 @@ class Interpreter:
             A.Port: lambda e, f: ("port", self.eval(e.expr, f)), A.Dotted: self.eval_dotted,
         }
         self._init_data()
+            A.PointList: self.eval_point_list,
 
     # ---- program data --------------------------------------------------------------------------------------
     def _init_data(self):
@@ -175,7 +180,12 @@ class Interpreter:
         task = self.sched.main_task(fn.name)
         self.errors[task.number] = TaskErrorState()
         try:
-            self.call_function(fn, list(args), None, fn.span, values=True)
+            try:
+                self.call_function(fn, list(args), None, fn.span, values=True)
+            except TaskQuit:  # Quit of the main task, or another task failed
+                if self.sched.failure is not None:
+                    raise self.sched.failure from None
+            self.sched.release_locks(task)
             self.sched.finish_main(task)
         except TaskQuit:
             if self.sched.failure is not None:
@@ -183,6 +193,9 @@ class Interpreter:
         finally:
             self.finish_output()
 
+            from .commands import close_all_files
+
+            close_all_files(self)
     def finish_output(self):
         self.ctl.advance(self.sched.tick, self._last_line())
         try:
@@ -242,6 +255,8 @@ class Interpreter:
         self._exec[type(stmt)](stmt, frame)
 
     def exec_nothing(self, stmt, frame):
+        if self.traps:
+            self._check_traps(frame)
         pass
 
     def exec_assign(self, stmt: A.Assign, frame):
@@ -417,8 +432,44 @@ class Interpreter:
 
         xqt_statement(self, frame, stmt)
 
-    def exec_trap(self, stmt, frame):
-        raise SpelRuntimeError(3006, "Trap is not emulated yet")
+    def exec_trap(self, stmt: A.Trap, frame):
+        """``Trap n, cond GoTo label | Call f | Xqt f`` arms a one-shot interrupt; ``Trap n`` disarms it.
+
+        Traps are tested before every statement of every task (docs/semantics.md, "Traps"). Event traps
+        (``Trap Emergency Call f``, ``Trap Error Xqt f``...) are accepted and never fire: the emulator
+        produces no such events."""
+        first = stmt.args[0]
+        if isinstance(first, A.Name) and self.lookup(first.name, frame) is None:
+            return  # an event trap (Emergency, Error, Pause, SGOpen, SGClose, Abort...)
+        n = int(V.number(self.eval(first, frame), "trap number"))
+        if not 1 <= n <= 4:
+            raise SpelRuntimeError(2264, f"Trap number {n} out of range (1-4)")
+        if len(stmt.args) < 2:
+            self.traps.pop(n, None)
+            return
+        if stmt.action is None:
+            raise SpelRuntimeError(2264, "Trap n, condition needs GoTo, Call or Xqt")
+        if stmt.action in ("call", "xqt") and stmt.target.lower() not in self.program.functions:
+            raise SpelRuntimeError(3002, f"Function {stmt.target} is not defined")
+        self.traps[n] = (frame.task, frame, stmt.args[1], stmt.action, stmt.target, stmt.span)
+
+    def _check_traps(self, frame):
+        for n in sorted(self.traps):
+            task, tframe, cond, action, target, span = self.traps[n]
+            if action != "xqt" and (task is not frame.task or (action == "goto" and tframe is not frame)):
+                continue
+            if not V.truth(self.eval(cond, tframe)):
+                continue
+            del self.traps[n]
+            if action == "goto":
+                raise GotoSignal(target)
+            fn = self.program.functions[target.lower()]
+            if action == "call":
+                self.call_function(fn, [], frame, span)
+            else:
+                from .commands import spawn_function
+
+                spawn_function(self, None, fn, [], span)
 
     def exec_redim(self, stmt: A.Redim, frame):
         var = self.lookup(stmt.name, frame)
@@ -632,6 +683,17 @@ class Interpreter:
 
     def eval_unop(self, e: A.UnOp, frame):
         v = self.eval(e.operand, frame)
+    def eval_point_list(self, e: A.PointList, frame) -> Point:
+        """``P1 = 300, 200, -50, 100 /L``: a point from bare coordinates (4 or 6), flags and local."""
+        p = Point.xy([float(V.number(self.eval(x, frame), "a coordinate")) for x in e.items])
+        for word in e.flags:
+            edit = flag_edit(word)
+            if edit is not None:
+                p = edit.apply(p, 1.0)
+        if e.local is not None:
+            p = PointEdit(local=int(e.local)).apply(p, 1.0)
+        return p
+
         if e.op == "not":
             if isinstance(v, bool):
                 return not v

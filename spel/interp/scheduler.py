@@ -34,6 +34,8 @@ class Task:
     frames: list = field(default_factory=list)  # call stack (interpreter frames)
     error: BaseException | None = None
     timed_out: bool = False  # TW after a Wait cond, timeout
+    halted: bool = False  # Halt: not scheduled until Resume
+    thread: object = None  # the Python thread running the task (None for the main task)
 
 
 class Scheduler:
@@ -48,6 +50,8 @@ class Scheduler:
         self.failure: BaseException | None = None  # an unhandled error in any task ends the program
         self._threads: list[threading.Thread] = []
         self._idle = threading.Event()  # set when no task can run any more
+        self.signals: dict[int, int] = {}  # Signal n: how many times each signal was sent
+        self.locks: dict[int, int] = {}  # SyncLock id -> owning task number
 
     @property
     def now(self) -> float:
@@ -88,6 +92,7 @@ class Scheduler:
                     self.failure = exc
             finally:
                 task.state = "done"
+                self.release_locks(task)
                 self._pass_on(task, waiting=False)
 
         old = threading.stack_size()
@@ -121,6 +126,8 @@ class Scheduler:
     def _candidate(self) -> Task | None:
         best, best_key = None, None
         for t in sorted(self.tasks.values(), key=lambda t: t.number):
+            if t.halted and not t.quit:
+                continue
             if t.state == "ready":
                 key = (self.tick, t.number)
             elif t.state == "waiting":
@@ -170,6 +177,34 @@ class Scheduler:
             if me.quit:
                 raise TaskQuit()
             return
+
+    # -- task control (Halt, Resume, Quit), locks ------------------------------------------------------------
+    def task_of(self, number: int) -> Task:
+        t = self.tasks.get(int(number))
+        if t is None or t.state == "done":
+            raise SpelRuntimeError(2264, f"task {number} is not running")
+        return t
+
+    def halt(self, t: Task):
+        """Suspend ``t`` until Resume (the current task halting itself gives the baton away at once)."""
+        t.halted = True
+        if t is self.current:
+            self.sleep(0)
+
+    def resume(self, t: Task):
+        t.halted = False
+
+    def quit(self, t: Task):
+        """End ``t``: it raises TaskQuit where it waits (or at once, if it is the current task)."""
+        t.quit = True
+        if t is self.current:
+            raise TaskQuit()
+        if t.state == "waiting":
+            t.state, t.cond, t.wake = "ready", None, self.tick
+
+    def release_locks(self, t: Task):
+        for k in [k for k, owner in self.locks.items() if owner == t.number]:
+            del self.locks[k]
 
     def _advance_clock(self, tick: int):
         if self.realtime:

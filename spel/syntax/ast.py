@@ -92,6 +92,16 @@ class ParenList(Expr):
 
 
 @dataclass(slots=True)
+class PointList(Expr):
+    """A bare point list, ``P1 = 300, 200, -50, 100 /L``: coordinates, then flag words and a local taken off
+    the last item (``/L``, ``/R /1``)."""
+
+    items: list[Expr]
+    flags: list[str]
+    local: int | None = None
+
+
+@dataclass(slots=True)
 class Port(Expr):
     """``#n``: a file, COM or TCP port number."""
 

@@ -6,6 +6,8 @@ the preprocessor's line map, held in :attr:`ToAst.origins` for the duration of o
 """
 from __future__ import annotations
 
+import re
+
 from lark import Token, Transformer
 
 from ..errors import Span
@@ -316,6 +318,15 @@ class ToAst(Transformer):
         target = c[0] if isinstance(c[0], A.Dotted) else A.Name(self._span_of_token(c[0]), str(c[0]))
         return A.Assign(target.span, target, c[1])
 
+    def point_list_assign(self, c):
+        target = A.Name(self._span_of_token(c[0]), str(c[0]))
+        return A.Assign(target.span, target, _point_list(c[1:]))
+
+    def point_list_index(self, c):
+        sp = self._span_of_token(c[0])
+        args = list(c[1]) if c[1] is not None else []
+        return A.Assign(sp, A.Call(sp, str(c[0]), args), _point_list(c[2:]))
+
     def index_stmt(self, c):
         sp = self._span(c)
         args = list(c[1]) if c[1] is not None else []
@@ -392,6 +403,28 @@ class ToAst(Transformer):
         return A.Port(c[0].span, c[0])
 
 
+_FLAG_WORD = re.compile(r"^(r|l|a|b|f|nf|j[46]f\d+|j[12]f\d+)$", re.I)
+
+
+def _point_list(items) -> A.PointList:
+    """``x, y, z, u [/L] [/1]``: the trailing ``/word`` and ``/n`` of the last coordinate are flags and local."""
+    items = list(items)
+    last = items[-1]
+    flags: list[str] = []
+    local = None
+    while isinstance(last, A.BinOp) and last.op == "/":
+        r = last.right
+        if isinstance(r, A.Name) and _FLAG_WORD.match(r.name):
+            flags.insert(0, r.name)
+        elif isinstance(r, A.Num) and r.is_int and 0 <= r.value <= 15 and local is None:
+            local = r.value
+        else:
+            break
+        last = last.left
+    items[-1] = last
+    return A.PointList(items[0].span, items, flags, local)
+
+
 # ---- precedence climbing over the flat ``expr`` sequence ------------------------------------------------------
 #: binary operator -> (precedence, right associative); higher binds tighter
 _BINARY = {"or": (1, False), "xor": (1, False), "and": (2, False),
@@ -429,6 +462,8 @@ class _Climber:
         if isinstance(item, Token):
             self.i += 1
             op = item.value.lower()
+            if op == "byref":
+                return self.unary()
             operand = self.parse(_PREFIX_OPERAND[op])
             if op == "-" and isinstance(operand, A.Num):
                 return A.Num(self.span_of(item), -operand.value, operand.is_int)
