@@ -7,7 +7,9 @@ Epson's numbers; ``OnErr`` handlers run where the error happened, so ``EResume``
 
 Debugger hooks: if ``tracer`` is set, it is called as ``tracer.on_line(task, frame, stmt)`` before each
 statement, ``on_call(task, frame)`` / ``on_return(task, frame)`` around user functions and
-``on_error(task, frame, stmt, error)`` when an error is about to end a task.
+``on_error(task, frame, stmt, error)`` when an error is about to end a task, and
+``on_exception(task, frame, stmt, error)`` (optional) where a statement fails, before any OnErr handler runs
+(called once per enclosing block as the error propagates; the same ``error`` object each time).
 """
 from __future__ import annotations
 
@@ -239,6 +241,8 @@ class Interpreter:
             except SpelRuntimeError as e:
                 if e.span is None:
                     e.span = stmt.span
+                if self.tracer is not None and hasattr(self.tracer, "on_exception"):
+                    self.tracer.on_exception(frame.task, frame, stmt, e)
                 if self.handle_error(frame, e, stmt) == "next":
                     i += 1
 

@@ -1,0 +1,46 @@
+"""``spel debug``: run a program under the step-through debugger (:mod:`spel.debugger.repl`)."""
+from __future__ import annotations
+
+import sys
+
+from ..errors import SpelError
+from .run import add_run_options
+
+
+def add_parser(sub):
+    p = sub.add_parser("debug", help="step through a program: breakpoints, step, next, walk, print, !statement",
+                       description="Starts stopped before the first statement; type help for the commands.")
+    add_run_options(p)
+    p.add_argument("-c", "--command", action="append", default=[], metavar="CMD",
+                   help="a debugger command to run at the first stop (repeatable)")
+    p.set_defaults(func=debug)
+
+
+def debug(args) -> int:
+    from ..debugger.repl import Debugger
+    from ..project import open_session
+
+    if args.dt <= 0 or args.dt > 1:
+        print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
+        return 2
+
+    def session():
+        return open_session(args.program, robot=args.robot, points=args.points, dt=args.dt, out=sys.stdout,
+                            inp=sys.stdin, max_time=args.max_time, max_steps=args.max_steps,
+                            realtime=args.realtime).interpreter
+
+    try:
+        interp = session()
+    except SpelError as e:
+        print(e.format(), file=sys.stderr)
+        return 1
+    dbg = Debugger(interp, stdin=None if _terminal() else sys.stdin, stdout=sys.stdout,
+                   commands=args.command, restart=session)
+    return dbg.run(args.function)
+
+
+def _terminal() -> bool:
+    try:
+        return sys.stdin.isatty() and sys.stdout.isatty()
+    except (AttributeError, ValueError):
+        return False

@@ -1,0 +1,160 @@
+"""``spel shell``: the Command Window on a terminal or a pipe (:class:`spel.console.Console`).
+
+Each line is a SPEL+ statement (or several, with ``;``) run at once against one persistent controller; its
+printed output follows. A block statement (``For``, ``If ... Then``, ``Do``, ``Select``) reads further lines,
+prompt ``...``, until it is closed. Errors print ``error NNNN: message`` and the window goes on. ``quit``,
+``exit`` or end of input leave; ``help`` lists what the window knows besides SPEL+.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+from ..errors import SpelError
+
+PROMPT, MORE = "> ", "... "
+HISTORY_FILE = "~/.spel_history"
+HELP = """Type SPEL+ statements; they run at once: Motor On, Go P1, Print Here, TLSet 1, XY(0, 0, 100, 0, 0, 0).
+Where [local]          the current position
+PList [first[, last]]  the defined points
+quit | exit            leave (end of input does the same)"""
+
+
+def add_parser(sub):
+    p = sub.add_parser("shell", help="the Command Window: SPEL+ statements run at once on a persistent robot")
+    p.add_argument("--robot", default="cx4", help="robot id (cx4, gx8, ur5) or a .toml/.urdf file (default cx4)")
+    p.add_argument("--points", help="point file (.pts) to load")
+    p.add_argument("--dt", type=float, default=0.001, help="sample period in seconds (default 0.001)")
+    p.add_argument("--trace", help="write the trace of the session (CSV) to this file on exit")
+    p.add_argument("-c", "--command", action="append", default=[], metavar="STMT",
+                   help="a statement to run before reading input (repeatable)")
+    p.set_defaults(func=shell)
+
+
+def shell(args) -> int:
+    from ..console import Console
+    from ..points import read_pts
+
+    if args.dt <= 0 or args.dt > 1:
+        print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
+        return 2
+    try:
+        console = Console(args.robot, dt=args.dt)
+        if args.points:
+            console.ctl.load_points(read_pts(args.points))
+    except SpelError as e:
+        print(e.format(), file=sys.stderr)
+        return 1
+    status = CommandWindow(console, sys.stdin, sys.stdout, args.command).loop()
+    if args.trace and console.ctl.trace is not None:
+        console.ctl.trace.write_csv(args.trace)
+    return status
+
+
+class CommandWindow:
+    """The read-execute-print loop over a Console. Returns 1 from ``loop`` if the last statement failed."""
+
+    def __init__(self, console, stdin, stdout, commands=()):
+        self.console = console
+        self.stdin, self.stdout = stdin, stdout
+        self.queue = list(commands)
+        self.tty = _isatty(stdin) and _isatty(stdout)
+        self.status = 0
+        if self.tty:
+            _setup_readline()
+
+    def read(self, prompt: str) -> str | None:
+        if self.queue:
+            line = self.queue.pop(0)
+        elif self.tty:
+            try:
+                return input(prompt)
+            except EOFError:
+                self.stdout.write("\n")
+                return None
+        else:
+            self.stdout.write(prompt)
+            line = self.stdin.readline()
+            if not line:
+                self.stdout.write("\n")
+                return None
+            line = line.rstrip("\r\n")
+            self.stdout.write(line + "\n")
+            return line
+        self.stdout.write(prompt + line + "\n")
+        return line
+
+    def loop(self) -> int:
+        try:
+            while True:
+                line = self.read(PROMPT)
+                if line is None or line.strip().lower() in ("quit", "exit"):
+                    break
+                if not line.strip():
+                    continue
+                if line.strip().lower() == "help":
+                    self.stdout.write(HELP + "\n")
+                    continue
+                self.run(line)
+        finally:
+            _save_history(self.tty)
+        return self.status
+
+    def run(self, text: str):
+        while True:
+            try:
+                output = self.console.execute(text)
+            except SpelError as e:
+                if _open_block(e):  # For without Next...: read on
+                    more = self.read(MORE)
+                    if more is not None:
+                        text += "\n" + more
+                        continue
+                self.stdout.write(_message(e) + "\n")
+                self.status = 1
+                return
+            self.stdout.write(output)
+            self.stdout.flush()
+            self.status = 0
+            return
+
+
+def _open_block(e: SpelError) -> bool:
+    words = e.message.split()
+    return (e.number == 3001 and len(words) > 2 and words[1] == "without"
+            and words[0].lower() in ("for", "if", "do", "while", "select"))
+
+
+def _message(e: SpelError) -> str:
+    """``error NNNN: message``: the place is the typed line itself, so it is left out."""
+    text = f"error {e.number}: {e.message}"
+    context = getattr(e, "context", "")
+    return f"{text}\n{context}" if context else text
+
+
+def _isatty(f) -> bool:
+    try:
+        return bool(f.isatty())
+    except (AttributeError, ValueError):
+        return False
+
+
+def _setup_readline():
+    try:
+        import readline
+
+        readline.read_history_file(os.path.expanduser(HISTORY_FILE))
+    except (ImportError, OSError):
+        pass
+
+
+def _save_history(tty: bool):
+    if not tty:
+        return
+    try:
+        import readline
+
+        readline.set_history_length(1000)
+        readline.write_history_file(os.path.expanduser(HISTORY_FILE))
+    except (ImportError, OSError):
+        pass
