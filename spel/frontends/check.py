@@ -1,9 +1,16 @@
-"""``spel check``: parse and statically check programs and point files."""
+"""``spel check FILE...``: parse and statically check programs (.prg, .inc) and point files (.pts).
+
+One problem per line, ``FILE:LINE:COL: error: message [NNNN]``, followed by the source line and a caret under
+the column. Static checks: syntax and block structure (3000, 3001), functions defined twice across the files
+given (3003), undefined labels (3108), malformed point files (7003). Exit status 1 if any file has a problem,
+else 0.
+"""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
-from ..errors import SpelError, SpelSyntaxError
+from ..errors import SpelError
 
 
 def add_parser(sub):
@@ -12,14 +19,44 @@ def add_parser(sub):
     p.set_defaults(func=check)
 
 
-def check(args) -> int:
-    from ..interp.program import Program
+def _source_line(file: str, line: int, cache: dict) -> str | None:
+    from ..syntax.preprocess import decode_source
+
+    if file not in cache:
+        try:
+            cache[file] = decode_source(Path(file).read_bytes()).splitlines()
+        except OSError:
+            cache[file] = []
+    lines = cache[file]
+    return lines[line - 1] if 0 < line <= len(lines) else None
+
+
+def format_problem(e: SpelError, default_file: str, cache: dict | None = None) -> str:
+    """``FILE:LINE:COL: error: message [NNNN]`` and, when the line is known, the line with a caret."""
+    cache = {} if cache is None else cache
+    sp = e.span
+    file = sp.file if sp is not None else default_file
+    line = sp.line if sp is not None else 0
+    col = max(sp.col, 1) if sp is not None else 1
+    text = f"{file}:{line}:{col}: error: {e.message} [{e.number}]"
+    src = _source_line(file, line, cache) if line else None
+    if src is not None:
+        src = src.expandtabs(1)
+        text += f"\n    {src}\n    {' ' * (col - 1)}^"
+    return text
+
+
+def check_files(files: list[str], out=None) -> int:
+    """Check ``files``; print the problems to ``out`` (stdout); return the number of problems."""
+    from ..interp.program import static_problems
     from ..points import read_pts
     from ..syntax.parser import parse_file
 
-    status = 0
+    out = out or sys.stdout
+    cache: dict = {}
+    problems = 0
     modules = []
-    for f in args.files:
+    for f in files:
         path = Path(f)
         try:
             if path.suffix.lower() == ".pts":
@@ -27,12 +64,13 @@ def check(args) -> int:
             else:
                 modules.append(parse_file(path))
         except SpelError as e:
-            print(e.format())
-            status = 1
-    if modules and status == 0:
-        try:
-            Program.build(modules)
-        except SpelSyntaxError as e:
-            print(e.format())
-            status = 1
-    return status
+            print(format_problem(e, str(path), cache), file=out)
+            problems += 1
+    for e in static_problems(modules):
+        print(format_problem(e, "", cache), file=out)
+        problems += 1
+    return problems
+
+
+def check(args) -> int:
+    return 1 if check_files(args.files) else 0

@@ -15,6 +15,8 @@ def add_run_options(p):
     p.add_argument("--max-time", type=float, default=3600.0, help="simulated time limit in s (default 3600)")
     p.add_argument("--max-steps", type=float, default=10_000_000, help="statement limit (default 10 million)")
     p.add_argument("--realtime", action="store_true", help="pace the simulated clock to wall time")
+    p.add_argument("--input", action="append", default=[], metavar="BIT=VALUE", type=_input_spec,
+                   help="set a standard input bit before the run (repeatable), e.g. --input 8=1")
 
 
 def add_parser(sub):
@@ -28,6 +30,12 @@ def add_parser(sub):
     p.add_argument("--report", action="store_true", help="print a per-motion cycle-time table on stderr")
     p.add_argument("--report-json", metavar="FILE", help="write the per-motion report as JSON")
     p.set_defaults(func=run)
+
+
+def _input_spec(text):
+    from ..interp.commands import input_spec
+
+    return input_spec(text)
 
 
 def run(args) -> int:
@@ -51,6 +59,7 @@ def run(args) -> int:
     try:
         session = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt,
                                max_time=args.max_time, max_steps=args.max_steps, realtime=args.realtime)
+        session.controller.inputs.update(dict(args.input))
         trace = session.controller.trace
         if args.report or args.report_json:
             report = MotionReport(session.controller)

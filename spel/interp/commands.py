@@ -514,3 +514,17 @@ def pallet_point(interp, n: int, col: int, row: int | None = None) -> Point:
     from dataclasses import replace
 
     return replace(first, coords=tuple(float(v) for v in xyz) + tuple(first.coords[3:]), joints=None, label=None)
+
+
+def input_spec(text: str) -> tuple[int, int]:
+    """``--input 8=1`` on the command line: (bit, value) with value 0 or 1 (argparse ``type=``)."""
+    import argparse
+
+    bit, sep, value = text.partition("=")
+    try:
+        b, v = int(bit), int(value) if sep else 1
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--input {text!r}: expected BIT=VALUE, e.g. 8=1") from None
+    if b < 0 or b > 65535 or v not in (0, 1):
+        raise argparse.ArgumentTypeError(f"--input {text!r}: bit 0-65535, value 0 or 1")
+    return b, v

@@ -55,7 +55,15 @@ class Program:
 
 def check_labels(f: A.Function):
     """Every GoTo/GoSub/OnErr/EResume/Trap target must be a label of the same function (3108)."""
+    problems = label_problems(f)
+    if problems:
+        raise problems[0]
+
+
+def label_problems(f: A.Function) -> list[SpelSyntaxError]:
+    """All undefined-label errors of one function, in source order."""
     labels = {s.name.lower() for s in walk_stmts(f.body) if isinstance(s, A.Label)}
+    out = []
     for s in walk_stmts(f.body):
         targets = []
         if isinstance(s, (A.GoTo, A.GoSub)):
@@ -66,6 +74,29 @@ def check_labels(f: A.Function):
             targets = [s.target]
         elif isinstance(s, A.Trap) and s.action == "goto":
             targets = [s.target]
+        elif isinstance(s, A.If):  # single-line If bodies hold GoTos too (walk_stmts visits them as lists)
+            pass
         for t in targets:
             if t.lower() not in labels:
-                raise SpelSyntaxError(f"label {t} is not defined in Function {f.name}", s.span, number=3108)
+                out.append(SpelSyntaxError(f"label {t} is not defined in Function {f.name}", s.span, number=3108))
+    out.sort(key=lambda e: (e.span.line, e.span.col))
+    return out
+
+
+def static_problems(modules: list[A.Module]) -> list[SpelSyntaxError]:
+    """What ``spel check`` reports beyond syntax: functions defined twice (3003) and undefined labels (3108).
+
+    Calls of functions not defined in the given files are *not* reported: a file is often checked without
+    the rest of its project."""
+    out: list[SpelSyntaxError] = []
+    seen: dict[str, A.Function] = {}
+    for m in modules:
+        for f in m.functions:
+            first = seen.get(f.key)
+            if first is not None:
+                out.append(SpelSyntaxError(f"Function {f.name} is defined twice (first at {first.span})", f.span,
+                                           number=3003))
+            else:
+                seen[f.key] = f
+            out.extend(label_problems(f))
+    return out

@@ -25,7 +25,9 @@ _TRANSFORMER = ToAst()
 #: Friendly names for terminals in "expected ..." messages.
 _PRETTY = {"_NL": "end of line", "NAME": "a name", "CALL_NAME": "a name", "NUMBER": "a number",
            "STRING": "a string", "LPAR": "'('", "RPAR": "')'", "COMMA": "','", "SEMICOLON": "';'",
-           "EQUAL": "'='", "COLON": "':'", "BANG": "'!'", "$END": "end of file"}
+           "EQUAL": "'='", "EQ": "'='", "COLON": "':'", "BANG": "'!'", "$END": "end of file", "ADD_OP": "'+' or '-'",
+           "MUL_OP": "'*' or '/'", "CMP_OP": "a comparison", "HEX": "a number", "BIN": "a number", "HASH": "'#'",
+           "CARET": "'^'", "AT": "'@'", "DOT": "'.'", "TRAILING_COMMA": "','"}
 
 
 def grammar_text() -> str:
