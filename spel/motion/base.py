@@ -17,6 +17,8 @@ from ..kinematics.ik import Config
 
 #: A joint moving more than this (deg or mm) between two samples is a branch flip at a singularity.
 FLIP_JUMP = 30.0
+#: A 6-axis CP path whose J4/J6 fail the speed check with |J5| below this (deg) is crossing the wrist singularity.
+WRIST_SINGULAR_J5 = 5.0
 
 
 @dataclass(frozen=True)
@@ -177,7 +179,10 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
         lo, hi = robot.range[j]
         return k, MotionError(4001, f"J{j + 1} would be {q[k, j]:.3f}, outside its range {lo:g} to {hi:g}")
     j = int(np.argmax(step[k]))
-    if bad_flip[k]:
+    if bad_flip[k] or (robot.kind == "6axis" and j in (3, 5) and abs(q[k, 4]) < WRIST_SINGULAR_J5):
+        if robot.kind == "6axis" and abs(q[k, 4]) < WRIST_SINGULAR_J5:
+            return k, MotionError(4011, f"CP path crosses the wrist singularity (J5 = {q[k, 4]:.3f}): "
+                                        f"J{j + 1} would turn {step[k, j]:.1f} in one sample")
         return k, MotionError(4011, f"CP path crosses a singularity: J{j + 1} would jump {step[k, j]:.1f}")
     return k, MotionError(4012, f"J{j + 1} would need {step[k, j] / dt:.0f} per s, above its maximum "
                                 f"{robot.vmax[j]:g} (lower SpeedS or avoid the singularity)")
