@@ -67,7 +67,12 @@ def run(args) -> int:
                 report.observe(chunk)
             trace.observers.append(report.observe)
         if args.trace:
-            trace.stream_to(open_sink(args.trace, trace.n, trace.dt, args.trace_format))
+            try:
+                trace.stream_to(open_sink(args.trace, trace.n, trace.dt, args.trace_format))
+            except OSError as e:
+                print(f"spel: cannot write the trace {args.trace}: {e.strerror or e}", file=sys.stderr)
+                session = None  # nothing ran: no summary
+                return 2
         run_in_big_stack(session.interpreter.run, args.function)
     except SpelError as e:
         sys.stdout.flush()
@@ -82,7 +87,11 @@ def run(args) -> int:
                 if args.report:
                     print(report.table(), file=sys.stderr)
                 if args.report_json:
-                    report.write_json(args.report_json)
+                    try:
+                        report.write_json(args.report_json)
+                    except OSError as e:
+                        print(f"spel: cannot write the report {args.report_json}: {e.strerror or e}", file=sys.stderr)
+                        status = status or 2
             t = session.interpreter.sched.tick * ctl.dt
             print(f"spel: cycle time {t:.3f} s, {len(ctl.motions)} motion{'s' if len(ctl.motions) != 1 else ''}"
                   + (f", trace {args.trace} ({len(ctl.trace)} samples)" if args.trace and ctl.trace else ""),

@@ -76,6 +76,9 @@ def plot(args) -> int:
         draw(trace, args.output, args.what)
     except SpelError as e:
         return _fail(e)
+    except OSError as e:
+        print(f"spel: cannot write {args.output}: {e.strerror or e}", file=sys.stderr)
+        return 2
     print(f"spel: wrote {args.output} ({args.what}, {len(trace)} samples)", file=sys.stderr)
     return 0
 
@@ -87,5 +90,8 @@ def convert(args) -> int:
         n = convert_trace(args.source, args.target, args.trace_format)
     except SpelError as e:
         return _fail(e)
+    except OSError as e:
+        print(f"spel: cannot write {args.target}: {e.strerror or e}", file=sys.stderr)
+        return 2
     print(f"spel: wrote {args.target} ({n} samples)", file=sys.stderr)
     return 0
