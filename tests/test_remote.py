@@ -3,6 +3,7 @@ garbage, disconnects. Expected replies come from the protocol's definition (shar
 from the test programs' own arithmetic, not from the server's output."""
 from __future__ import annotations
 
+import io
 import socket
 import threading
 from types import SimpleNamespace
@@ -117,7 +118,7 @@ def project(tmp_path):
 def make_server(project, password="", realtime=False, **options):
     args = SimpleNamespace(project=str(project), points=None, robot="cx4", dt=0.001, trace=None,
                            password=password, realtime=realtime)
-    rc = build_controller(args, out=open("/dev/null", "w"))
+    rc = build_controller(args, out=io.StringIO())
     return rc, ServerThread(rc, port=0, **options)
 
 
@@ -483,3 +484,17 @@ def test_twenty_concurrent_clients(server):
     assert not any(t.is_alive() for t in threads)
     assert errors == []
     assert all(rc.ctl.memio.get(100 + k) == 1 for k in range(20))
+
+
+def test_stop_during_a_realtime_motion(project):
+    rc, srv = make_server(project, realtime=True)
+    with srv:
+        c = Client(srv.port, login="")
+        assert c.q("$Start,7") == "#Start,0"  # two Go motions at Speed 5: seconds of wall time
+        assert wait_for(lambda: c.status()["Running"])
+        assert c.q("$Stop") == "#Stop,0"  # the paced clock notices the stop between short sleeps
+        st = c.status()
+        assert st["Ready"] and not st["Running"] and not st["Error"]
+        assert c.q("$Start,1") == "#Start,0"  # the controller takes a new start
+        assert wait_for(lambda: c.q("$GetVariable,n") == "#GetVariable,11")
+        c.close()

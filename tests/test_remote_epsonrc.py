@@ -16,9 +16,9 @@ from epsonrc import commands as rc_commands  # noqa: E402
 LISTEN = re.compile(r"listening on 127\.0\.0\.1:(\d+)")
 
 
-@pytest.fixture
+@pytest.fixture(scope="module")
 def spel_serve():
-    """``spel serve --port 0`` in a subprocess; yields its port; stopped (SIGTERM) afterwards."""
+    """``spel serve --port 0`` in a subprocess (one for this module); yields its port; stopped afterwards."""
     proc = subprocess.Popen([sys.executable, "-m", "spel", "serve", "--port", "0", "--idle-timeout", "30"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:

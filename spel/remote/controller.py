@@ -136,7 +136,9 @@ class RemoteController:
         return reply_ok("Start")
 
     def _program_ended(self, run: ProgramRun):
-        if run.error is not None:
+        if run.stopped:
+            log.info("program %s stopped", run.function)
+        elif run.error is not None:
             with self.lock:
                 self.error_code = run.error.number
             log.warning("program %s stopped by error: %s", run.function, run.error.format())

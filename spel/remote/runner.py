@@ -112,27 +112,34 @@ class ProgramRun:
         """Quit every task; returns True when the run has ended (it has, unless a statement hangs)."""
         self.stopped = True
         sched = self.interp.sched
+        if sched.failure is None:
+            sched.failure = TaskQuit()  # a task that starts to wait now quits at once, before the clock moves
         for t in list(sched.tasks.values()):
             t.quit = True
         self._resume.set()
         self._poke.set()
-        for t in list(sched.tasks.values()):
-            if t.state != "done":
-                t.go.set()
         deadline = time.monotonic() + wait_s
-        while not self.done.wait(POLL_S):
+        while True:
+            tasks = list(sched.tasks.values())
+            for t in tasks:
+                if t.state == "waiting":  # due now: the clock must not run on to its wake-up (in wall time)
+                    t.wake, t.cond = min(t.wake, sched.tick), None
+            for t in tasks:
+                if t.state != "done":
+                    t.go.set()  # again each round: a task passing the baton clears its own event
+            if self.done.wait(POLL_S):
+                return True
             if all(t.state == "done" for t in list(sched.tasks.values())):
                 sched._idle.set()  # every task is gone: let a main task waiting in finish_main return
             if time.monotonic() > deadline:
                 return False
-        return True
 
     # -- tracer hooks (called by the interpreter before each statement) -------------------------------------
     def on_line(self, task, frame, stmt):
         while not self._resume.wait(POLL_S):
-            if task.quit:
+            if task.quit or self.stopped:
                 break
-        if task.quit:
+        if task.quit or self.stopped:  # stopped: also a task created after stop() looked (the main task, early)
             raise TaskQuit()
 
     def on_call(self, task, frame):
@@ -148,7 +155,7 @@ class ProgramRun:
     def _heartbeat(self, me):
         sched = self.interp.sched
         while True:
-            if me.quit:
+            if me.quit or self.stopped:
                 raise TaskQuit()
             others = [t for t in list(sched.tasks.values()) if t is not me and t.state != "done"]
             if not others:
@@ -157,11 +164,14 @@ class ProgramRun:
             if any(t.state == "ready" for t in others):
                 sched.sleep(0)
             elif wakes:
-                sched.sleep_until(int(min(wakes)))
+                target = int(min(wakes))
+                if self.realtime:  # pace in short steps, so that Stop is noticed during a long motion
+                    target = min(target, sched.tick + max(int(POLL_S / sched.dt), 1))
+                sched.sleep_until(target)
             else:  # every task waits for a condition only the host can change
                 t0_wall, t0_tick = time.monotonic(), sched.tick
                 while not self._poke.wait(POLL_S):
-                    if me.quit:
+                    if me.quit or self.stopped:
                         raise TaskQuit()
                 self._poke.clear()
                 if self.realtime:
