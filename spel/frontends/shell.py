@@ -15,7 +15,7 @@ from ..errors import SpelError
 PROMPT, MORE = "> ", "... "
 HISTORY_FILE = "~/.spel_history"
 HELP = """Type SPEL+ statements; they run at once: Motor On, Go P1, Print Here, TLSet 1, XY(0, 0, 100, 0, 0, 0).
-Where [local]          the current position
+Where [local]          the current position (and the joints)
 PList [first[, last]]  the defined points
 quit | exit            leave (end of input does the same)"""
 
@@ -52,7 +52,7 @@ def shell(args) -> int:
 
 
 class CommandWindow:
-    """The read-execute-print loop over a Console. Returns 1 from ``loop`` if the last statement failed."""
+    """The read-execute-print loop over a Console. ``loop`` returns 1 if any statement failed, else 0."""
 
     def __init__(self, console, stdin, stdout, commands=()):
         self.console = console
@@ -115,7 +115,6 @@ class CommandWindow:
                 return
             self.stdout.write(output)
             self.stdout.flush()
-            self.status = 0
             return
 
 
