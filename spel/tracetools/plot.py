@@ -71,7 +71,8 @@ def plot_joints(trace, plt):
     ax.set_ylabel("joint position (deg; mm for prismatic joints)")
     ax.set_title(_title(trace, "joint positions (dashed: motion starts, Lnn = source line)"))
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", ncol=min(6, len(trace.joints)), fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
+    fig.tight_layout()
     return fig
 
 
@@ -85,15 +86,21 @@ def plot_speeds(trace, plt):
     tool = trace["tool"] if "tool" in trace else np.zeros(len(trace))
     v = trace["tcp_speed"] if "tcp_speed" in trace else tcp_speed(trace.matrix(["x", "y", "z"]), tool, dt)
     a2.plot(trace["t"], v, color="k", lw=1.2, label="TCP")
+    if "ecp" in trace and (trace["ecp"] != 0).any():
+        e = _ecp_path(trace)
+        ve = np.full(len(trace), np.nan)
+        sel = trace["ecp"] != 0
+        ve[sel] = tcp_speed(e[sel], trace["motion"][sel] if "motion" in trace else np.zeros(sel.sum()), dt)
+        a2.plot(trace["t"], ve, color="tab:red", lw=1.2, ls="--", label="ECP on the part")
     for ax in (a1, a2):
         _mark_motions(ax, trace, with_labels=ax is a1)
         ax.grid(True, alpha=0.3)
     a1.set_ylabel("joint speed (deg/s; mm/s prismatic)")
-    a1.legend(loc="best", ncol=min(6, len(trace.joints)), fontsize=9)
+    a1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
     a1.set_title(_title(trace, "speeds (dashed: motion starts, Lnn = source line)"))
-    a2.set_ylabel("TCP speed (mm/s)")
+    a2.set_ylabel("speed (mm/s)")
     a2.set_xlabel("time (s)")
-    a2.legend(loc="best", fontsize=9)
+    a2.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -135,13 +142,20 @@ def plot_path(trace, plt):
     return _plot_3d(trace, plt, xyz, segs, _title(trace, "TCP path (robot coordinates)"), "robot")
 
 
-def plot_ecp(trace, plt):
-    if "ecp" not in trace or not (trace["ecp"] != 0).any():
-        raise SpelError(7010, f"{trace.path} has no ECP motion (no sample with an ECP in its 'ecp' column)")
+def _ecp_path(trace) -> np.ndarray:
+    """(N, 3) the ECP in the part frame at the samples of ECP motions (0 elsewhere), mm."""
     sel = trace["ecp"] != 0
     e = np.zeros((len(trace), 3))
     pose = trace.matrix(["x", "y", "z", "u", "v", "w"])
     e[sel] = ecp_in_part(pose[sel], trace.matrix(["ecp_x", "ecp_y", "ecp_z"])[sel])
+    return e
+
+
+def plot_ecp(trace, plt):
+    if "ecp" not in trace or not (trace["ecp"] != 0).any():
+        raise SpelError(7010, f"{trace.path} has no ECP motion (no sample with an ECP in its 'ecp' column)")
+    sel = trace["ecp"] != 0
+    e = _ecp_path(trace)
     segs = [(label, idx[sel[idx]]) for label, idx in _segments(trace)]
     segs = [(f"{label}, ECP {int(trace['ecp'][idx[0]])}", idx) for label, idx in segs if len(idx)]
     fig = _plot_3d(trace, plt, e, segs, _title(trace, "ECP path seen from the held part (Tool frame)"), "part")
