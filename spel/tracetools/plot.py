@@ -15,6 +15,8 @@ from ..trace import AtomicFile
 from .derived import ecp_in_part, joint_speed, motion_starts, tcp_speed
 
 KINDS = ("joints", "speeds", "path", "ecp")
+#: At most this many motion starts carry a line label (every k-th one beyond).
+MAX_LABELS = 30
 
 
 def _pyplot():
@@ -51,9 +53,12 @@ def _mark_motions(ax, trace, with_labels=True):
     if line is None:
         return
     t = trace["t"]
-    for i, ln in motion_starts(motion, line):
-        ax.axvline(t[i - 1] if i else t[0], color="0.6", lw=0.8, ls="--", zorder=0)
-        if with_labels:
+    starts = motion_starts(motion, line)
+    every = max(1, -(-len(starts) // MAX_LABELS))  # label every k-th start when there are many
+    for k, (i, ln) in enumerate(starts):
+        ax.axvline(t[i - 1] if i else t[0], color="0.6", lw=0.8 if len(starts) <= MAX_LABELS else 0.4, ls="--",
+                   zorder=0)
+        if with_labels and k % every == 0:
             ax.annotate(f"L{ln}", (t[i - 1] if i else t[0], 1.0), xycoords=("data", "axes fraction"),
                         xytext=(2, -10), textcoords="offset points", fontsize=8, color="0.35")
 
