@@ -18,7 +18,8 @@ from spel.tracetools.formats import read_trace
 
 GOLDEN = ROOT / "tests" / "golden"
 DEFAULT = dict(robot="cx4", dt=0.01)
-CASES = {"paper_ecp": dict(robot="cx4", dt=0.01)}
+CASES = {"paper_ecp": dict(robot="cx4", dt=0.01), "motion_gx8_pick": dict(robot="gx8", dt=0.01),
+         "motion_cx4_frames": dict(robot="cx4", dt=0.01)}
 
 
 def programs() -> dict:
