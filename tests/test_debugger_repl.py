@@ -395,3 +395,41 @@ def test_piped_into_the_real_command(tmp_path):
 def test_bad_options_exit_2(tmp_path, monkeypatch, capsys, bad):
     rc, _ = debug(tmp_path, monkeypatch, capsys, "", *bad)
     assert rc == 2
+
+
+def test_a_stop_in_another_task_names_it(tmp_path, monkeypatch, capsys):
+    rc, out = debug(tmp_path, monkeypatch, capsys, "b 3\nc\nwhere\nc\n", src=TASKS_PROGRAM)
+    assert rc == 0
+    assert block("""
+        Breakpoint 1, t.prg:3
+        > t.prg:3 blink [task 2]
+        -> Wait 1
+        (spel) where
+        > blink (t.prg:3)  Wait 1
+        """) in out
+
+
+def test_a_program_that_does_not_parse_exits_1(tmp_path, monkeypatch, capsys):
+    (tmp_path / "t.prg").write_text("Function main\n    Print \"a\" \"b\"\nFend\n")
+    monkeypatch.chdir(tmp_path)
+    assert main(["debug", "t.prg"]) == 1
+    err = capsys.readouterr().err
+    assert "t.prg:2:" in err and "error 3000" in err and "Traceback" not in err
+
+
+def test_completion_of_functions_files_and_variables(tmp_path):
+    from spel.project import open_session
+
+    (tmp_path / "t.prg").write_text(PROGRAM)
+    dbg = Debugger(open_session([tmp_path / "t.prg"], out=io.StringIO()).interpreter, stdin=io.StringIO(),
+                   stdout=io.StringIO())
+    assert dbg.complete_break("tw", "b tw", 2, 4) == ["Twice"]
+    assert dbg.complete_break("t.", "b t.", 2, 4) == ["t.prg:"]
+    assert dbg.complete_print("to", "p to", 2, 4) == ["total"]
+
+
+def test_run_options_apply(tmp_path, monkeypatch, capsys):
+    src = "Function main\n    Print Sw(8)\nFend\n"
+    rc, out = debug(tmp_path, monkeypatch, capsys, "io\nc\n", "--input", "8=1", src=src)
+    assert rc == 0
+    assert "In:    8\n" in out and "(spel) c\n1\nThe program ended" in out

@@ -25,9 +25,10 @@ def debug(args) -> int:
         return 2
 
     def session():
-        return open_session(args.program, robot=args.robot, points=args.points, dt=args.dt, out=sys.stdout,
-                            inp=sys.stdin, max_time=args.max_time, max_steps=args.max_steps,
-                            realtime=args.realtime).interpreter
+        s = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt, out=sys.stdout,
+                         inp=sys.stdin, max_time=args.max_time, max_steps=args.max_steps, realtime=args.realtime)
+        s.controller.inputs.update(dict(getattr(args, "input", [])))
+        return s.interpreter
 
     try:
         interp = session()
