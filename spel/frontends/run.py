@@ -41,7 +41,7 @@ def _input_spec(text):
 def run(args) -> int:
     from ..interp.interpreter import run_in_big_stack
     from ..project import open_session
-    from ..tracetools.formats import format_for, open_sink
+    from ..tracetools.formats import NullSink, format_for, open_sink
     from ..tracetools.report import MotionReport
 
     if args.dt <= 0 or args.dt > 1:
@@ -73,6 +73,8 @@ def run(args) -> int:
                 print(f"spel: cannot write the trace {args.trace}: {e.strerror or e}", file=sys.stderr)
                 session = None  # nothing ran: no summary
                 return 2
+        else:
+            trace.stream_to(NullSink())  # nothing asked for the samples: keep none (memory stays flat)
         run_in_big_stack(session.interpreter.run, args.function)
     except SpelError as e:
         sys.stdout.flush()

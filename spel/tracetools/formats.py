@@ -191,6 +191,19 @@ def _zip_array(z: zipfile.ZipFile, name: str, array: np.ndarray):
         np.lib.format.write_array(f, array, allow_pickle=False)
 
 
+class NullSink:
+    """Drops the samples: ``spel run`` without ``--trace`` keeps no trace in memory (observers still see it)."""
+
+    def write(self, chunks, dt):
+        pass
+
+    def close(self):
+        pass
+
+    def discard(self):
+        pass
+
+
 SINKS = {"csv": CsvSink, "npz": NpzSink, "json": JsonSink, "epson": EpsonSink}
 
 
