@@ -4,6 +4,7 @@ from the test programs' own arithmetic, not from the server's output."""
 from __future__ import annotations
 
 import io
+import re
 import socket
 import threading
 from types import SimpleNamespace
@@ -52,6 +53,18 @@ Function main8
   Speed 100
   Accel 100, 100
   Go XY(300, 0, 400, 0, -90, -90)
+Fend
+
+Function main9
+  Motor On
+  Power High
+  Speed 100
+  Accel 100, 100
+  Go XY(300, 0, 400, 0, -90, -90)
+  Power Low
+  n = 1
+  Move XY(300, 300, 400, 0, -90, -90)
+  n = 2
 Fend
 
 Function slow
@@ -498,3 +511,63 @@ def test_stop_during_a_realtime_motion(project):
         assert c.q("$Start,1") == "#Start,0"  # the controller takes a new start
         assert wait_for(lambda: c.q("$GetVariable,n") == "#GetVariable,11")
         c.close()
+
+
+HERE = re.compile(r'#Execute,"XY\(([-\d.]+), ([-\d.]+), ([-\d.]+), ([-\d.]+), ([-\d.]+), ([-\d.]+)\)')
+
+
+def here(c) -> list[float]:
+    m = HERE.match(c.q('$Execute,"Print Here"'))
+    assert m, "Print Here did not answer a point"
+    return [float(v) for v in m.groups()]
+
+
+def test_stop_decelerates_a_move_on_its_line(project):
+    """Stopped during a 300 mm Move (6 s at Power Low's 50 mm/s), the robot stops on the line, short of the end."""
+    rc, srv = make_server(project, realtime=True)
+    with srv:
+        c = Client(srv.port, login="")
+        assert c.q("$Start,9") == "#Start,0"
+        assert wait_for(lambda: c.q("$GetVariable,n") == "#GetVariable,1", tries=2000)
+        sched = rc.run.interp.sched
+        t0 = sched.tick
+        assert wait_for(lambda: sched.tick >= t0 + 300, tries=4000)  # 0.3 s into the Move: some mm done
+        assert c.q("$Stop") == "#Stop,0"
+        assert c.q("$GetVariable,n") == "#GetVariable,1"  # the statement after the Move never ran
+        assert rc.ctl.pending_ticks == 0
+        x, y, z, u, v, w = here(c)
+        assert (x, z) == pytest.approx((300.0, 400.0), abs=2e-3) and 0.0 < y < 300.0
+        c.close()
+
+
+def test_abort_decelerates_an_execute_move(project):
+    rc, srv = make_server(project, realtime=True)
+    with srv:
+        a, b = Client(srv.port, login=""), Client(srv.port, login="")
+        assert a.q('$Execute,"Motor On; Power High; Speed 100; Accel 100, 100; Go XY(300, 0, 400, 0, -90, -90)"') \
+            == "#Execute,0"
+        assert a.q('$Execute,"Power Low"') == "#Execute,0"
+        a.send(b'$Execute,"Move XY(300, 300, 400, 0, -90, -90)"\r\n')  # 6 s at SpeedS 50
+        assert wait_for(lambda: b.status()["Running"])
+        sched = rc.console.interp.sched
+        t0 = sched.tick
+        assert wait_for(lambda: sched.tick >= t0 + 300, tries=4000)  # 0.3 s into the Move
+        assert b.q("$Abort") == "#Abort,0"
+        assert a.line() == "!Execute,99"
+        x, y, z, u, v, w = here(b)
+        assert (x, z) == pytest.approx((300.0, 400.0), abs=2e-3) and 0.0 < y < 300.0
+        assert rc.ctl.pending_ticks == 0
+        a.close(), b.close()
+
+
+def test_execute_waiting_for_an_input_waits_until_abort(client):
+    """A Command Window Wait on an input nobody sets waits (as on the controller) instead of failing 2280."""
+    client.send(b'$Execute,"Wait Sw(5) = On; Print 1"\r\n')
+    other = Client(client.sock.getpeername()[1], login="secret")
+    assert wait_for(lambda: other.status()["Running"])
+    for _ in range(10):
+        assert other.status()["Running"]  # still waiting
+    assert other.q("$Abort") == "#Abort,0"
+    assert client.line() == "!Execute,99"
+    assert other.status()["Ready"]
+    other.close()

@@ -21,7 +21,7 @@ from ..interp import values as V
 from ..interp.control import TaskQuit
 from . import protocol as P
 from .protocol import ProtocolError, Request, reply_ok
-from .runner import ProgramRun, sync_clock
+from .runner import HEARTBEAT_TASK, Heartbeat, ProgramRun, stop_motion, sync_clock
 
 log = logging.getLogger("spel.remote")
 
@@ -57,6 +57,9 @@ class RemoteController:
         self.program_out = program_out or sys.stdout
         self.base_dir = base_dir
         console.interp.sched.realtime = realtime
+        # the Command Window's own heartbeat: Abort reaches a waiting Execute, realtime pacing in short steps
+        self.console_heart = Heartbeat(console.interp.sched, realtime, persistent=True)
+        console.interp.sched.spawn(HEARTBEAT_TASK, "<heartbeat>", self.console_heart.body)
         self.lock = threading.RLock()
         self.executing = False  # an $Execute or $Home is running
         self.run: ProgramRun | None = None
@@ -355,6 +358,7 @@ class RemoteController:
         if self.executing:
             self._abort = True
             self.console.task.quit = True
+            self.console_heart.poke()
         return reply_ok(req.command)
 
     # -- Execute and Home: long, outside the lock -----------------------------------------------------------
@@ -377,7 +381,9 @@ class RemoteController:
             self.console.task.quit = False
         try:
             output = self._console(text)
+            self.ctl.finish()  # a CP motion that handed over still runs to its end: the command completes
         except TaskQuit:
+            stop_motion(self.ctl)
             raise ProtocolError(ABORTED, req.command, "aborted") from None
         except SpelError as e:
             if not isinstance(e, SpelSyntaxError) and not 3000 <= e.number < 4000:

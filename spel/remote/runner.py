@@ -37,12 +37,33 @@ def sync_clock(sched, tick: int):
     sched._wall0 = time.monotonic() - sched.tick * sched.dt
 
 
+def stop_motion(ctl):
+    """Decelerate a motion under way to a stop from the current sample (as Till does), and play the stop."""
+    if ctl.pending_ticks and ctl.last_run is not None:
+        tillon = ctl.tillon
+        ctl.stop_run(ctl.last_run, ctl.tick)
+        ctl.tillon = tillon  # a Stop or Abort is not a Till stop
+    ctl.finish()
+
+
+class RemoteInterpreter(Interpreter):
+    """An interpreter whose run can be stopped from outside: a stopped motion decelerates, not completes."""
+
+    stopped = False
+
+    def finish_output(self):
+        if self.stopped:
+            self.ctl.advance(self.sched.tick, self._last_line())
+            stop_motion(self.ctl)
+        super().finish_output()
+
+
 class ProgramRun:
     def __init__(self, program, controller, function: str, *, out=None, realtime: bool = False,
                  base_dir=None, on_end=None):
         self.function = function
         self.ctl = controller
-        self.interp = Interpreter(program, controller, out=out, inp=io.StringIO(""), realtime=realtime)
+        self.interp = RemoteInterpreter(program, controller, out=out, inp=io.StringIO(""), realtime=realtime)
         if base_dir is not None:
             self.interp.base_dir = base_dir
         self.interp.tracer = self
@@ -54,7 +75,7 @@ class ProgramRun:
         self._pause_t0 = 0.0
         self._resume = threading.Event()
         self._resume.set()
-        self._poke = threading.Event()
+        self.heart = Heartbeat(self.interp.sched, realtime, stopped=lambda: self.stopped)
         self._on_end = on_end
         self._thread: threading.Thread | None = None
 
@@ -106,18 +127,18 @@ class ProgramRun:
 
     def poke(self):
         """The host changed something a waiting task may be waiting for (I/O, memory I/O, a variable)."""
-        self._poke.set()
+        self.heart.poke()
 
     def stop(self, wait_s: float = 5.0) -> bool:
         """Quit every task; returns True when the run has ended (it has, unless a statement hangs)."""
-        self.stopped = True
+        self.stopped = self.interp.stopped = True
         sched = self.interp.sched
         if sched.failure is None:
             sched.failure = TaskQuit()  # a task that starts to wait now quits at once, before the clock moves
         for t in list(sched.tasks.values()):
             t.quit = True
         self._resume.set()
-        self._poke.set()
+        self.heart.poke()
         deadline = time.monotonic() + wait_s
         while True:
             tasks = list(sched.tasks.values())
@@ -153,25 +174,46 @@ class ProgramRun:
 
     # -- the heartbeat task ---------------------------------------------------------------------------------
     def _heartbeat(self, me):
-        sched = self.interp.sched
+        self.heart.body(me)
+
+
+class Heartbeat:
+    """The body of a heartbeat task in ``sched`` (see the module docstring); ``stopped()`` ends it."""
+
+    def __init__(self, sched, realtime: bool, stopped=lambda: False, persistent: bool = False):
+        self.sched = sched
+        self.realtime = realtime
+        self.stopped = stopped
+        self.persistent = persistent  # keep beating when no other task is left (the Command Window's)
+        self._poke = threading.Event()
+
+    def poke(self):
+        self._poke.set()
+
+    def body(self, me):
+        sched = self.sched
         while True:
-            if me.quit or self.stopped:
+            if me.quit or self.stopped():
                 raise TaskQuit()
             others = [t for t in list(sched.tasks.values()) if t is not me and t.state != "done"]
-            if not others:
+            if not others and not self.persistent:
                 return
-            wakes = [t.wake for t in others if t.state == "waiting" and t.wake != NEVER]
-            if any(t.state == "ready" for t in others):
+            for t in others:
+                if t.quit and t.state == "waiting":  # to quit, a task must wake up: make it due now
+                    t.wake, t.cond = min(t.wake, sched.tick), None
+            runnable = [t for t in others if not (getattr(t, "halted", False) and not t.quit)]
+            wakes = [t.wake for t in runnable if t.state == "waiting" and t.wake != NEVER]
+            if any(t.state == "ready" for t in runnable) or any(t.wake <= sched.tick for t in runnable):
                 sched.sleep(0)
             elif wakes:
                 target = int(min(wakes))
                 if self.realtime:  # pace in short steps, so that Stop is noticed during a long motion
                     target = min(target, sched.tick + max(int(POLL_S / sched.dt), 1))
                 sched.sleep_until(target)
-            else:  # every task waits for a condition only the host can change
+            else:  # every task waits for a condition only the host can change (or is halted)
                 t0_wall, t0_tick = time.monotonic(), sched.tick
                 while not self._poke.wait(POLL_S):
-                    if me.quit or self.stopped:
+                    if me.quit or self.stopped():
                         raise TaskQuit()
                 self._poke.clear()
                 if self.realtime:
