@@ -403,6 +403,7 @@ class Controller:
             if self.trace is not None:
                 self.trace.hold(to_tick, line, self.q, self._pose_columns(self.q[None])[0], self._trace_context())
             self.tick = to_tick
+            self._q_prev = self.q.copy()
 
     def finish(self, line: int | None = None):
         """Play every remaining sample (the end of a run: a motion that handed over still decelerates)."""
@@ -492,7 +493,9 @@ class Controller:
         if k >= run.ticks - 1 or not len(self._fq):
             return
         traj = run.traj
-        if k >= 0 and traj.stop is not None and not run.blended:
+        if k < 0 and not run.blended:
+            tail = np.zeros((0, self.robot.n))  # true before the first sample: the robot does not move
+        elif k >= 0 and traj.stop is not None and not run.blended:
             tail = traj.stop(k)
         else:
             dmax = self.robot.amax * self.speeds().decel / 100.0

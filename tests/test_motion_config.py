@@ -83,3 +83,11 @@ def test_ur5_numeric_ik_reaches_a_cartesian_target():
            " Go XY(300, 200, 400, 0, 90, 0)\nFend\n")
     _, ctl, _ = run_source(src, robot="ur5")
     assert np.allclose(ctl.robot.fk_pinocchio(ctl.q), pose_from_xyzuvw(300, 200, 400, 0, 90, 0), atol=1e-5)
+
+
+def test_go_with_the_ljm_modifier_moves_j4_least():
+    src = CX4 + (" Go JA(10, -20, 30, 170, 40, 20)\n P1 = Here /F\n Go JA(0, -20, 30, 160, 40, 20)\n"
+                 " Go P1 LJM 1\n Print Agl(4), \" \", Agl(5)\nFend\n")
+    out, ctl, _ = run_source(src)
+    a4, a5 = (float(x) for x in out.split())
+    assert a4 == pytest.approx(170.0, abs=1e-6) and a5 == pytest.approx(40.0, abs=1e-6)  # /F overridden

@@ -166,3 +166,23 @@ def test_crossing_the_wrist_singularity_on_a_line_is_4011_and_the_trace_stops_be
     move = lines == 7
     assert move.sum() > 100 and pose[move, 0].max() < 0  # every sample up to the stop, none beyond x = 0
     assert np.abs(np.diff(q[move], axis=0)).max() < 852 * 0.001 + 1e-9
+
+
+def test_a_wait_in_the_parallel_block_delays_the_block_not_the_motion():
+    base = ("Function main\n Motor On\n Power High\n SpeedS 100\n AccelS 1000, 1000\n"
+            " Go XY(300, -100, 400, 0, 0, 180)\n Move XY(300, 100, 400, 0, 0, 180){}\n Print Tmr(0)\nFend\n")
+    out_plain, c1, _ = run_source(base.format(""))
+    out_par, c2, _ = run_source(base.format(" !D0; Wait 0.5; On 2!"))
+    assert c1.trace.arrays()[2].tobytes() == c2.trace.arrays()[2].tobytes()  # the same motion
+    assert c2.outputs.get(2) == 1
+    # 200 mm at 100 mm/s with 0.1 s ramps: 2.1 s; the block (0.5 s) ends well before: no delay
+    assert float(out_par) == pytest.approx(float(out_plain))
+
+
+def test_till_statement_sets_the_condition_a_bare_till_uses():
+    src = ("Function main\n Motor On\n Power High\n SpeedS 100\n AccelS 1000\n"
+           " Go XY(300, -100, 400, 0, 0, 180)\n Till MemSw(4) = On\n MemOn 4\n"
+           " Move XY(300, 100, 400, 0, 0, 180) Till\n Print TillOn, \" \", CY(Here)\nFend\n")
+    out, ctl, _ = run_source(src)
+    flag, y = out.split()
+    assert flag == "True" and float(y) == pytest.approx(-100.0, abs=1e-9)  # true at the start: no motion

@@ -133,3 +133,24 @@ def test_jump3cp_with_ecp_keeps_the_ecp_on_the_lines_in_the_part_frame():
         return np.linalg.norm(p - (a + np.outer(s, d)), axis=1)
     off = np.min([dist(e, c[0], c[1]), dist(e, c[1], c[2]), dist(e, c[2], c[3])], axis=0)
     assert off.max() < 0.01
+
+
+def test_target_above_limz_is_4005():
+    src = HEAD + " Jump XY(250, -200, -5, 0) LimZ -10\nFend\n"
+    with pytest.raises(SpelError) as err:
+        run_source(src, robot="gx8")
+    assert err.value.number == 4005 and err.value.span.line == JUMP_LINE
+
+
+def test_jump3_with_an_arch_starts_the_span_after_the_depart_distance():
+    src = ("Function main\n Motor On\n Power High\n SpeedS 300\n AccelS 3000\n Speed 40\n Accel 40, 40\n"
+           " Go XY(300, 0, 300, 0, 0, 180)\n Arch 3, 40, 40\n"
+           " Jump3 Here +Z(100), XY(200, 250, 400, 0, 0, 180), XY(200, 250, 300, 0, 0, 180) C3\nFend\n")
+    _, ctl, _ = run_source(src)
+    t, q, pose = _samples(ctl, 10)
+    xy_moving = np.linalg.norm(np.diff(pose[:, :2], axis=0), axis=1) > 1e-6
+    first = np.argmax(xy_moving)
+    assert 40.0 - 1e-6 <= pose[first, 2] - 300 < 40.0 + 0.31  # one sample at 300 mm/s
+    assert np.allclose(pose[-1, :3], [200, 250, 300], atol=1e-6)
+    _, gate, _ = run_source(src.replace(" C3\n", "\n"))
+    assert len(t) < len(_samples(gate, 10)[0])  # the rounded corners save time
