@@ -28,6 +28,7 @@ from .program import Program, walk_lists, walk_stmts
 from .scheduler import NEVER, Scheduler, Task
 
 MAX_CALL_DEPTH = 256
+PYTHON_RECURSION_LIMIT = 20000
 _POINT_NAME = __import__("re").compile(r"^p(\d+)$", __import__("re").I)
 
 
@@ -117,12 +118,12 @@ class Interpreter:
         self._label_loc: dict[str, dict[str, tuple[list, int]]] = {}
         self._hoisted: dict[str, list[A.Decl]] = {}
         self._print_pending: dict[int, bool] = {}
-        from . import robot_commands  # noqa: F401 - registers the robot commands
-        from .builtins import FUNCTIONS
         self.traps: dict[int, tuple] = {}  # Trap n -> (task, frame, condition, action, target, span)
         self.pallets: dict[int, tuple] = {}  # Pallet n -> (corners, columns, rows, outside)
         self.files: dict[int, object] = {}  # WOpen/ROpen ... As #n -> open file
         self.timers: dict[int, int] = {}  # TmReset n -> tick
+        from . import robot_commands  # noqa: F401 - registers the robot commands
+        from .builtins import FUNCTIONS
         from .commands import COMMANDS
 
         self.functions = FUNCTIONS
@@ -142,9 +143,11 @@ class Interpreter:
             A.Call: self.eval_call, A.BinOp: self.eval_binop, A.UnOp: self.eval_unop, A.Colon: self.eval_colon,
             A.AtLocal: self.eval_at_local, A.ParenList: lambda e, f: tuple(self.eval(x, f) for x in e.items),
             A.Port: lambda e, f: ("port", self.eval(e.expr, f)), A.Dotted: self.eval_dotted,
-        }
-        self._init_data()
             A.PointList: self.eval_point_list,
+        }
+        if sys.getrecursionlimit() < PYTHON_RECURSION_LIMIT:
+            sys.setrecursionlimit(PYTHON_RECURSION_LIMIT)  # MAX_CALL_DEPTH SPEL+ calls need ~12 frames each
+        self._init_data()
 
     # ---- program data --------------------------------------------------------------------------------------
     def _init_data(self):
@@ -193,13 +196,14 @@ class Interpreter:
             if self.sched.failure is not None:
                 raise self.sched.failure from None
         finally:
-            self.finish_output()
-
             from .commands import close_all_files
 
             close_all_files(self)
+            self.finish_output()
+
     def finish_output(self):
         self.ctl.advance(self.sched.tick, self._last_line())
+        self.ctl.finish()  # a motion that handed over (CP) still decelerates to its end
         try:
             self.out.flush()
         except (OSError, ValueError):
@@ -209,7 +213,7 @@ class Interpreter:
         t = self.sched.current
         if t and t.frames:
             return t.frames[-1].line
-        return self.ctl.trace.arrays()[1][-1] if self.ctl.trace is not None and len(self.ctl.trace) else 0
+        return self.ctl.trace.last_line if self.ctl.trace is not None else 0
 
     @property
     def task(self) -> Task:
@@ -243,8 +247,15 @@ class Interpreter:
                     e.span = stmt.span
                 if self.tracer is not None and hasattr(self.tracer, "on_exception"):
                     self.tracer.on_exception(frame.task, frame, stmt, e)
-                if self.handle_error(frame, e, stmt) == "next":
+                action = self.handle_error(frame, e, stmt)
+                if action == "next":
                     i += 1
+                elif action != "retry":  # ("goto", label): EResume label, or a GoTo out of the handler
+                    j = labels.get(action[1])
+                    if j is None:
+                        raise GotoSignal(action[1]) from None
+                    frame.in_handler = False
+                    i = j
 
     def exec_stmt(self, stmt, frame: Frame):
         frame.stmt = stmt
@@ -254,13 +265,13 @@ class Interpreter:
         task = frame.task
         if task.quit:
             raise TaskQuit()
+        if self.traps:
+            self._check_traps(frame)
         if self.tracer is not None:
             self.tracer.on_line(task, frame, stmt)
         self._exec[type(stmt)](stmt, frame)
 
     def exec_nothing(self, stmt, frame):
-        if self.traps:
-            self._check_traps(frame)
         pass
 
     def exec_assign(self, stmt: A.Assign, frame):
@@ -404,7 +415,8 @@ class Interpreter:
         raise SpelRuntimeError(n, f"User error {n}" if 8000 <= n <= 8999 else None)
 
     def handle_error(self, frame: Frame, e: SpelRuntimeError, stmt) -> str:
-        """Run the frame's OnErr handler for ``e`` at the failing statement; returns "retry" or "next"."""
+        """Run the frame's OnErr handler for ``e`` at the failing statement; returns "retry", "next" or
+        ("goto", label) where the handler continues at a label (EResume label, or a GoTo out of it)."""
         if frame.onerr is None or frame.in_handler:
             raise e
         st = self.errors.setdefault(frame.task.number, TaskErrorState())
@@ -417,12 +429,10 @@ class Interpreter:
             self.run_block(lst, frame, start=i, resolve_goto=False)
         except ResumeSignal as r:
             frame.in_handler = False
-            if r.mode == "label":
-                raise GotoSignal(r.label) from None
-            return r.mode
-        except GotoSignal:
+            return ("goto", r.label.lower()) if r.mode == "label" else r.mode
+        except GotoSignal as g:
             frame.in_handler = False
-            raise
+            return ("goto", g.label)
         frame.in_handler = False
         raise ExitFunction()
 
@@ -520,6 +530,9 @@ class Interpreter:
             pass
         except ReturnSignal:
             raise SpelRuntimeError(2383, "Return without GoSub", frame.stmt.span if frame.stmt else span) from None
+        except RecursionError:
+            raise SpelRuntimeError(2021, "Stack area too small (expression or call nesting too deep)",
+                                   frame.stmt.span if frame.stmt else span) from None
         except GotoSignal as g:
             raise SpelRuntimeError(2381, f"GoTo {g.label}: the label is inside another block",
                                    frame.stmt.span if frame.stmt else span) from None
@@ -682,11 +695,6 @@ class Interpreter:
             raise SpelRuntimeError(2241, f"{e.name} is not an array")
         raise SpelRuntimeError(3002, f"{e.name} is not a function or array")
 
-    def eval_dotted(self, e: A.Dotted, frame):
-        raise SpelRuntimeError(3006, f"{'.'.join(e.parts)}: vision and GUI properties are not emulated")
-
-    def eval_unop(self, e: A.UnOp, frame):
-        v = self.eval(e.operand, frame)
     def eval_point_list(self, e: A.PointList, frame) -> Point:
         """``P1 = 300, 200, -50, 100 /L``: a point from bare coordinates (4 or 6), flags and local."""
         p = Point.xy([float(V.number(self.eval(x, frame), "a coordinate")) for x in e.items])
@@ -698,6 +706,11 @@ class Interpreter:
             p = PointEdit(local=int(e.local)).apply(p, 1.0)
         return p
 
+    def eval_dotted(self, e: A.Dotted, frame):
+        raise SpelRuntimeError(3006, f"{'.'.join(e.parts)}: vision and GUI properties are not emulated")
+
+    def eval_unop(self, e: A.UnOp, frame):
+        v = self.eval(e.operand, frame)
         if e.op == "not":
             if isinstance(v, bool):
                 return not v
