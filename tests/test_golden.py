@@ -1,6 +1,7 @@
 """Golden traces: every program in programs/ (a .prg, or a folder holding a project) is run through ``spel run``
 at a coarse dt and its trace compared with the checked-in one under tests/golden/, with ``spel diff`` semantics
-(default tolerances: 1e-5 deg, 1e-5 mm; line and context columns exact).
+(default tolerances: 1e-5 deg, 1e-5 mm; line and context columns exact); what it prints (stdout, then the error
+line if it stops with one) is compared with ``<name>.out``.
 
 ``pytest --update-golden`` rewrites them after a deliberate change (review ``git diff tests/golden`` before
 committing). A program without a golden trace gets one written on its first run (the test then skips).
@@ -20,6 +21,7 @@ GOLDEN = ROOT / "tests" / "golden"
 DEFAULT = dict(robot="cx4", dt=0.01)
 CASES = {"paper_ecp": dict(robot="cx4", dt=0.01), "motion_gx8_pick": dict(robot="gx8", dt=0.01),
          "motion_cx4_frames": dict(robot="cx4", dt=0.01)}
+UPDATE_HINT = "\n(a deliberate change? rewrite with: python -m pytest tests/test_golden.py --update-golden)"
 
 
 def programs() -> dict:
@@ -44,17 +46,19 @@ def run_to_trace(path, out, robot, dt, fmt=None):
 def test_golden_trace(name, tmp_path, update_golden):
     opts = {**DEFAULT, **CASES.get(name, {})}
     out = tmp_path / f"{name}.csv"
-    status, _, err = run_to_trace(programs()[name], out, opts["robot"], opts["dt"])
+    status, stdout, err = run_to_trace(programs()[name], out, opts["robot"], opts["dt"])
     assert status in (0, 1), err  # 1: the program stops with a SPEL+ error; its trace up to there is golden
-    golden = GOLDEN / f"{name}.csv"
-    if update_golden or not golden.exists():
+    golden, golden_out = GOLDEN / f"{name}.csv", GOLDEN / f"{name}.out"
+    printed = stdout + (err.splitlines()[0] + "\n" if status == 1 else "")  # Print output, then the error
+    if update_golden or not golden.exists() or not golden_out.exists():
         golden.write_bytes(out.read_bytes())
+        golden_out.write_text(printed)
         pytest.skip(f"golden trace {golden.name} written")
     res = compare(read_trace(golden), read_trace(out))
-    assert res.equal, (res.format(f"golden/{golden.name}", "now") +
-                       "\n(a deliberate change? rewrite with: python -m pytest tests/test_golden.py --update-golden)")
+    assert res.equal, res.format(f"golden/{golden.name}", "now") + UPDATE_HINT
+    assert printed == golden_out.read_text(), f"output differs from golden/{golden_out.name}" + UPDATE_HINT
 
 
 def test_every_golden_trace_has_its_program():
-    stale = sorted(p.stem for p in GOLDEN.glob("*.csv") if p.stem not in programs())
+    stale = sorted(p.name for p in GOLDEN.iterdir() if p.stem not in programs())
     assert not stale, f"golden traces without a program in programs/: {stale} (delete them)"
