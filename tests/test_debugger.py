@@ -283,3 +283,20 @@ def test_stepping_follows_the_task_breakpoints_stop_any_task():
 def test_quit_stops_the_program():
     with pytest.raises(DebuggerQuit):
         run_script(TWICE, [("line", 9, "main", "step"), ("quit",)])
+
+
+def test_next_runs_a_gosub_through_step_enters_it():
+    src = ("Function main\n    Integer k\n    GoSub sub\n    Print k\n    Exit Function\n"
+           "sub:\n    GoSub inner\n    k = k + 5\n    Return\ninner:\n    k = 10\n    Return\nFend\n")
+    out, _ = run_script(src, [
+        ("line", 3, "main", "step"), ("next",),
+        ("line", 4, "main", "next"), ("expect", "k", 15), ("continue",),
+    ])
+    assert out == "15\n"
+    run_script(src, [
+        ("line", 3, "main", "step"), ("step",),
+        ("line", 7, "main", "step"), ("next",),  # over the nested GoSub
+        ("line", 8, "main", "next"), ("expect", "k", 10), ("next",),
+        ("line", 9, "main", "next"), ("next",),
+        ("line", 4, "main", "next"), ("continue",),
+    ])

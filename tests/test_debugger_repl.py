@@ -433,3 +433,10 @@ def test_run_options_apply(tmp_path, monkeypatch, capsys):
     rc, out = debug(tmp_path, monkeypatch, capsys, "io\nc\n", "--input", "8=1", src=src)
     assert rc == 0
     assert "In:    8\n" in out and "(spel) c\n1\nThe program ended" in out
+
+
+def test_run_again_keeps_the_breakpoints(tmp_path, monkeypatch, capsys):
+    rc, out = debug(tmp_path, monkeypatch, capsys, "b Inv if x = 0\nc\nc\nc\nrun\nc\np x\nq\n", src=ERROR_PROGRAM)
+    assert out.count("Breakpoint 1, Inv (t.prg:2)\n") == 2
+    assert "(spel) run\n> t.prg:6 main\n-> y = Inv(0)\n(spel) c\nBreakpoint 1, Inv (t.prg:2)\n" in out
+    assert out.endswith("(spel) p x\n0\n(spel) q\n")

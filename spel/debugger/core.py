@@ -18,6 +18,7 @@ Conventions (docs/semantics.md, "Debugger"):
 * Stepping (step, next, finish, walk) follows the task that stopped; other tasks run on and stop only at
   breakpoints. When the stepping task ends, stepping goes on in whichever task runs next.
 * Declarations, labels and constants never stop: they do nothing at run time.
+* ``next`` runs a GoSub subroutine through (to its Return), as it runs a call.
 * A statement nested in the statement just stopped at, on the same line (``If x Then y = 1``), does not stop
   again for step or next, nor for the same line's breakpoint.
 * A breakpoint on a line without a statement moves to the next line of the same function that has one.
@@ -109,20 +110,33 @@ class Tracer:
         self.interp.tracer = self
         return self
 
+    def reset(self, interp):
+        """Trace a fresh interpreter of the same program (a restart): breakpoints are kept, stepping starts
+        again before the first statement."""
+        self.interp = interp
+        self._lines, self._nested_cache, self._pending, self._reported = None, {}, {}, None
+        self._entered, self._last_stop = set(), None
+        self.quitting = False
+        self.set_step()
+
     # ---- stepping state: one place, as bdb's _set_stopinfo ----------------------------------------------
     def _set_stopinfo(self, mode: str, task=None, frame=None):
         """``mode``: step | next | return | walk | continue; ``task``: the task that steps (None: any);
         ``frame``: for next, the frame whose statements stop; for return, the frame to run out of."""
         self._mode, self._task, self._frame = mode, task, frame
         self._walk_armed = False
+        self._gosubs = 0  # next over a GoSub: subroutine levels still to return from
 
     def set_step(self, task=None):
         """Stop at the next statement of ``task`` (any task if None), entering functions."""
         self._set_stopinfo("step", task)
 
     def set_next(self, task, frame):
-        """Stop at the next statement of ``frame`` (or of its caller once it returns)."""
+        """Stop at the next statement of ``frame`` (or of its caller once it returns); a GoSub subroutine
+        runs through, like a call."""
         self._set_stopinfo("next", task, frame)
+        if isinstance(frame.stmt, A.GoSub):
+            self._gosubs = 1
 
     def set_return(self, task, frame):
         """Run until ``frame`` returns; stop in its caller."""
@@ -169,7 +183,15 @@ class Tracer:
         if mode == "step":
             return True
         if mode == "next":
-            return frame is self._frame
+            if frame is not self._frame:
+                return False
+            if self._gosubs:
+                if isinstance(stmt, A.GoSub):
+                    self._gosubs += 1
+                elif isinstance(stmt, A.Return):
+                    self._gosubs -= 1
+                return False
+            return True
         if mode == "walk":
             if self._walk_armed:
                 return True

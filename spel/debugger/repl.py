@@ -92,12 +92,8 @@ class Debugger(Tracer, cmd.Cmd):
                 return 1
 
     def reset(self, interp):
-        """Debug a fresh interpreter of the same program; breakpoints are kept."""
-        self.interp = interp
-        self._lines, self._nested_cache, self._pending, self._reported = None, {}, {}, None
-        self._entered, self._last_stop, self._console = set(), None, None
-        self.quitting = False
-        self.set_step()
+        super().reset(interp)
+        self._console = None
         self._clear_stop()
 
     def _run_once(self, function) -> int:
