@@ -42,7 +42,10 @@ class Name(Expr):
 
 @dataclass(slots=True)
 class Dotted(Expr):
+    """``seq1.blob01.Found`` (``args`` for an indexed last part: ``seq1.corr01.RobotXYU(2)``)."""
+
     parts: list[str]
+    args: list[Expr] | None = None
 
 
 @dataclass(slots=True)
@@ -285,6 +288,7 @@ class MotionMods:
     find: Expr | bool | None = None
     sense: Expr | bool | None = None
     parallel: list[ParallelItem] = field(default_factory=list)
+    other: list[str] = field(default_factory=list)  # modifiers the grammar does not know (force: FC1, CF...)
 
 
 @dataclass(slots=True)

@@ -22,13 +22,31 @@ _TOKEN = re.compile(r'"[^"\n]*"?|\'.*$|(?!\d)\w+\$?|.', re.S)
 _DEFINE = re.compile(r"^((?!\d)\w+\$?)(\(([^)]*)\))?\s*(.*)$")
 
 
+_GBK_PAIR = re.compile(rb"[\x81-\xfe][\x40-\xfe]")
+
+
+def _looks_chinese(data: bytes) -> bool:
+    """True when most double-byte pairs are GB2312 punctuation or level-1 hanzi (lead 0xA1-0xA9, 0xB0-0xD7,
+    trail 0xA1-0xFE), as Chinese comments and labels are; cp1252 accents (``Größe``, ``Maße``) are not."""
+    pairs = _GBK_PAIR.findall(data)
+    if not pairs:
+        return False
+    common = sum(1 for p in pairs if (0xA1 <= p[0] <= 0xA9 or 0xB0 <= p[0] <= 0xD7) and p[1] >= 0xA1)
+    return common * 2 >= len(pairs)
+
+
 def decode_source(data: bytes) -> str:
-    """Text of a source file in UTF-8 (BOM or not), GBK or cp1252; never fails (cp1252 replaces the rest)."""
-    for enc in ("utf-8-sig", "gbk"):
+    """Text of a source file: UTF-8 (BOM or not), else GBK when it looks like Chinese text, else cp1252;
+    never fails (undecodable bytes become U+FFFD)."""
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        pass
+    if _looks_chinese(data):
         try:
-            return data.decode(enc)
+            return data.decode("gbk")
         except UnicodeDecodeError:
-            continue
+            pass
     return data.decode("cp1252", errors="replace")
 
 

@@ -265,6 +265,8 @@ class ToAst(Transformer):
                 key, value = item
                 if key == "parallel":
                     mods.parallel.extend(value)
+                elif key == "other":
+                    mods.other.append(value)
                 else:
                     setattr(mods, key, value)
             else:
@@ -300,6 +302,9 @@ class ToAst(Transformer):
 
     def mod_sense(self, c):
         return ("sense", c[1] if len(c) > 1 else True)
+
+    def mod_other(self, c):
+        return ("other", str(c[0]))
 
     def mod_parallel(self, c):
         return ("parallel", [x for x in c if x is not None])
@@ -370,7 +375,13 @@ class ToAst(Transformer):
         return A.Name(self._span_of_token(c[0]), str(c[0]))
 
     def dotted(self, c):
-        return A.Dotted(self._span_of_token(c[0]), [str(t) for t in c])
+        parts = [str(t) for t in c if isinstance(t, Token)]
+        args = None
+        if c and not isinstance(c[-1], Token):  # the indexed form: [..., CALL_NAME, args|None]
+            args = list(c[-1]) if c[-1] is not None else []
+        elif any(t.type == "CALL_NAME" for t in c if isinstance(t, Token)):
+            args = []
+        return A.Dotted(self._span_of_token(c[0]), parts, args)
 
     def call(self, c):
         return A.Call(self._span_of_token(c[0]), str(c[0]), list(c[1]) if c[1] is not None else [])
