@@ -24,9 +24,9 @@ _FORBIDDEN = {A.CallStmt: 2303, A.Xqt: 2304}
 
 
 def _clock(interp):
-    ctl = interp.ctl
-    if ctl.clock is None:
-        ctl.clock = lambda: interp.sched.tick
+    """The controller reads the clock of the interpreter that last started a motion (Here during motion)."""
+    sched = interp.sched
+    interp.ctl.clock = lambda: sched.tick
 
 
 def _condition(interp, frame, expr, default, what):

@@ -123,10 +123,16 @@ def skew(w):
 def rot_from_axis_angle(axis, angle_rad):
     """Rodrigues: rotations (..., 3, 3) about unit ``axis`` (3,) or (..., 3) by ``angle_rad`` (...)."""
     angle = np.asarray(angle_rad, dtype=np.float64)
-    K = skew(np.broadcast_to(np.asarray(axis, dtype=np.float64), angle.shape + (3,)))
+    axis = np.asarray(axis, dtype=np.float64)
+    if axis.ndim == 1:  # one axis for every angle: build K and K^2 once
+        K = skew(axis)
+        K2 = K @ K
+    else:
+        K = skew(np.broadcast_to(axis, angle.shape + (3,)))
+        K2 = K @ K
     s = np.sin(angle)[..., None, None]
     c = np.cos(angle)[..., None, None]
-    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+    return np.eye(3) + s * K + (1.0 - c) * K2
 
 
 def rotvec_from_rot(R):

@@ -67,15 +67,22 @@ class RobotModel:
         q = np.asarray(q, dtype=np.float64)
         q_si = units.joints_to_si(q, self.prismatic)
         shape = q.shape[:-1]
-        T = np.broadcast_to(np.eye(4), shape + (4, 4)).copy()
+        # rotation R and translation p (m) of the running product, kept apart: cheaper than 4x4 products
+        R = np.broadcast_to(np.eye(3), shape + (3, 3))
+        p = np.zeros(shape + (3,))
         for i, M in enumerate(self.chain.placements):
-            J = np.broadcast_to(np.eye(4), shape + (4, 4)).copy()
+            p = p + R @ M[:3, 3]
+            R = R @ M[:3, :3]
             if self.prismatic[i]:
-                J[..., :3, 3] = self.chain.axes[i] * q_si[..., i, None]
+                p = p + (R @ self.chain.axes[i]) * q_si[..., i, None]
             else:
-                J[..., :3, :3] = rot_from_axis_angle(self.chain.axes[i], q_si[..., i])
-            T = T @ M @ J
-        return units.pose_from_si(T @ self.chain.tip)
+                R = R @ rot_from_axis_angle(self.chain.axes[i], q_si[..., i])
+        tip = self.chain.tip
+        T = np.zeros(shape + (4, 4))
+        T[..., :3, :3] = R @ tip[:3, :3]
+        T[..., :3, 3] = p + R @ tip[:3, 3]
+        T[..., 3, 3] = 1.0
+        return units.pose_from_si(T)
 
     def fk_pinocchio(self, q) -> np.ndarray:
         """Tool 0 pose (4, 4) in mm for one joint vector in SPEL units, computed by Pinocchio."""
