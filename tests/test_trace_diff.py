@@ -122,3 +122,16 @@ def test_compare_on_plain_dicts():
     assert not res.equal and res.first.index == 1 and res.first.column == "j1"
     assert res.first.a == 1.0 + 1.0 and res.first.b == 2.5
     assert compare(a, b, Tolerances(joint=0.6)).equal
+
+
+def test_different_sample_periods_are_pointed_out(tmp_path):
+    from test_golden import run_to_trace
+    from helpers import PROGRAMS
+
+    a, b = tmp_path / "a.npz", tmp_path / "b.npz"
+    run_to_trace(PROGRAMS / "paper_ecp.prg", a, "cx4", 0.05)
+    run_to_trace(PROGRAMS / "paper_ecp.prg", b, "cx4", 0.02)
+    status, out, _ = spel("diff", a, b)
+    assert status == 1
+    assert "column t" in out.splitlines()[0] and "sample 1 (t = 0.050000 s" in out.splitlines()[0]
+    assert "the sample periods differ" in out and "0.05 s" in out and "0.02 s" in out

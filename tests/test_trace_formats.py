@@ -194,3 +194,13 @@ def test_in_memory_columns_match_the_csv(tmp_path):
     assert back["t"][-1] == pytest.approx(0.05)
     text = io.StringIO((tmp_path / "m.csv").read_text()).readline()
     assert text.startswith("t,line,j1,j2,j3,j4,j5,j6,x,y,z,u,v,w,motion,tool,ecp,ecp_x,ecp_y,ecp_z")
+
+
+def test_epson_log_with_units_and_a_byte_order_mark_reads(tmp_path):
+    p = tmp_path / "real.csv"
+    p.write_bytes("\ufeffElapsedTime [s], X [mm], Y [mm], Z [mm], U, V, W, J1, J2, TCPSpeed [mm/s]\r\n"
+                  "0.000, 1, 2, 3, 0, 0, 0, 10, 20, 0\r\n0.002, 1.5, 2, 3, 0, 0, 0, 10, 20, 250\r\n".encode("utf-8"))
+    d = read_trace(p)
+    assert d.format == "epson" and d.dt == pytest.approx(0.002)
+    assert list(d.columns) == ["t", "x", "y", "z", "u", "v", "w", "j1", "j2", "tcp_speed"]
+    assert d["tcp_speed"][1] == 250 and d.joints == ["j1", "j2"]

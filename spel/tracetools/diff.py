@@ -107,6 +107,8 @@ class DiffResult:
     only_b: list[str] = field(default_factory=list)
     first: Difference | None = None
     deviations: list[ColumnDeviation] = field(default_factory=list)
+    dt_a: float | None = None
+    dt_b: float | None = None
 
     @property
     def equal(self) -> bool:
@@ -130,6 +132,9 @@ class DiffResult:
                 unit = f" {f.unit}" if f.unit else ""
                 out.append(f"traces differ at {where}, column {f.column}: {name_a} {f.a:.6f}, {name_b} {f.b:.6f} "
                            f"(deviation {_dev(f.column, f.a, f.b):.6g}{unit} > tolerance {f.tol:g}{unit})")
+        if self.dt_a and self.dt_b and abs(self.dt_a - self.dt_b) > 1e-12:
+            out.append(f"note: the sample periods differ ({name_a} {self.dt_a:g} s, {name_b} {self.dt_b:g} s); "
+                       f"samples are compared by index")
         if self.only_a or self.only_b:
             skipped = [f"{name_a} only: {', '.join(self.only_a)}" if self.only_a else "",
                        f"{name_b} only: {', '.join(self.only_b)}" if self.only_b else ""]
@@ -157,7 +162,8 @@ def compare(a, b, tol: Tolerances = Tolerances()) -> DiffResult:
     dt = getattr(a, "dt", None) or getattr(b, "dt", None)
     names = [c for c in ca if c in cb]
     res = DiffResult(len(ca.get("t", [])), len(cb.get("t", [])), names,
-                     only_a=[c for c in ca if c not in cb], only_b=[c for c in cb if c not in ca])
+                     only_a=[c for c in ca if c not in cb], only_b=[c for c in cb if c not in ca],
+                     dt_a=getattr(a, "dt", None), dt_b=getattr(b, "dt", None))
     n = min(res.n_a, res.n_b)
     first_index, first_col = None, None
     for name in names:

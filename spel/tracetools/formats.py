@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import tempfile
 import zipfile
@@ -259,7 +260,8 @@ CANONICAL = {"ElapsedTime": "t", "TCPSpeed": "tcp_speed"}
 
 
 def canonical_name(name: str) -> str:
-    name = name.strip()
+    """``ElapsedTime`` -> ``t``, ``TCPSpeed`` -> ``tcp_speed``, ``J1`` -> ``j1``, ``X [mm]`` -> ``x``."""
+    name = re.sub(r"\s*[\[(].*?[\])]\s*$", "", name.strip())
     if name in CANONICAL:
         return CANONICAL[name]
     return name.lower()
@@ -298,12 +300,13 @@ def read_trace(path, fmt: str | None = None) -> Trace:
 
 
 def _read_csv_like(path: Path) -> Trace:
-    with open(path, encoding="ascii", errors="replace") as f:
+    with open(path, encoding="utf-8-sig", errors="replace") as f:  # a log saved on Windows may carry a BOM
         header = [c.strip() for c in f.readline().strip().split(",")]
         if not header or header == [""]:
             raise _bad(path, f"{path} is empty: no header line", 1)
-        kind = "epson" if header[0] == "ElapsedTime" else "csv"
-        if kind == "csv" and header[0] != "t":
+        header = [canonical_name(c) for c in header]
+        kind = "epson" if header[0] == "t" and "tcp_speed" in header else "csv"
+        if header[0] != "t":
             raise _bad(path, f"{path}: the header starts with {header[0]!r}, not 't' or 'ElapsedTime'", 1)
         try:
             data = np.loadtxt(f, delimiter=",", ndmin=2, dtype=np.float64)
@@ -312,7 +315,7 @@ def _read_csv_like(path: Path) -> Trace:
     if data.size and data.shape[1] != len(header):
         raise _bad(path, f"{data.shape[1]} fields per row where the header has {len(header)}", 2)
     data = data.reshape(-1, len(header))
-    cols = {canonical_name(c): data[:, i] for i, c in enumerate(header)}
+    cols = {c: data[:, i] for i, c in enumerate(header)}
     return Trace(cols, kind, str(path), _dt_of(cols))
 
 
