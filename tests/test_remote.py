@@ -41,6 +41,12 @@ Function main1
   n = 11
 Fend
 
+Function main3
+  Motor On
+  Go XY(2000, 0, 0, 0, 0, 0)
+  n = 3
+Fend
+
 Function main7
   Motor On
   Go XY(300, 0, 400, 0, -90, -90)
@@ -571,3 +577,38 @@ def test_execute_waiting_for_an_input_waits_until_abort(client):
     assert client.line() == "!Execute,99"
     assert other.status()["Ready"]
     other.close()
+
+
+def test_connections_beyond_the_limit_are_closed(project):
+    rc, srv = make_server(project, max_clients=2)
+    with srv:
+        a, b = Client(srv.port, login=""), Client(srv.port, login="")
+        c = Client(srv.port)
+        assert c.sock.recv(100) == b""  # refused: closed at once
+        assert a.q("$GetAlm") == "#GetAlm,0" and b.q("$GetAlm") == "#GetAlm,0"
+        a.close()
+        assert wait_for(lambda: srv.server.clients == 1)
+        d = Client(srv.port, login="")  # a place is free again
+        assert d.q("$GetCurRobot") == "#GetCurRobot,1"
+        b.close(), c.close(), d.close()
+
+
+def test_serve_command_line_errors(tmp_path, capsys):
+    from spel.cli import main
+
+    assert main(["serve", "--port", "70000"]) == 2
+    assert main(["serve", "--dt", "0"]) == 2
+    assert main(["serve", "--port", "0", "--project", str(tmp_path / "missing.prg")]) == 1
+    err = capsys.readouterr().err
+    assert "--port" in err and "--dt" in err and "error 3005" in err
+
+
+def test_program_error_puts_the_controller_in_error(client):
+    assert client.q("$Start,3") == "#Start,0"  # main3: a target out of reach, 4010
+    assert wait_for(lambda: client.status()["Ready"])
+    st = client.status()
+    assert st["Error"] and st["code"] == 4010 and not st["Running"]
+    assert client.q("$GetVariable,n") == "#GetVariable,0"  # the statement after the error did not run
+    assert client.q("$Start,1") == "!Start,20"
+    assert client.q("$Reset") == "#Reset,0"
+    assert client.q("$Start,1") == "#Start,0"

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import signal
 import sys
 
 
@@ -77,8 +78,18 @@ def serve(args) -> int:
     server = RemoteServer(controller, args.host, args.port, idle_timeout=args.idle_timeout)
 
     async def main():
+        stop = asyncio.Event()
+        loop = asyncio.get_running_loop()
+        for sig in (signal.SIGINT, signal.SIGTERM):  # a clean stop: the trace is written, programs end
+            try:
+                loop.add_signal_handler(sig, stop.set)
+            except (NotImplementedError, RuntimeError, ValueError):  # pragma: no cover - not on this platform
+                pass
         await server.start()
-        await server.serve_forever()
+        serving = asyncio.ensure_future(server.serve_forever())
+        await stop.wait()
+        serving.cancel()
+        print("spel serve: stopped", file=sys.stderr)
 
     status = 0
     try:

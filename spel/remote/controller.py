@@ -142,8 +142,7 @@ class RemoteController:
         if run.stopped:
             log.info("program %s stopped", run.function)
         elif run.error is not None:
-            with self.lock:
-                self.error_code = run.error.number
+            self.error_code = run.error.number  # no lock: cmd_stop holds it while it waits for this run
             log.warning("program %s stopped by error: %s", run.function, run.error.format())
         else:
             log.info("program %s ended", run.function)

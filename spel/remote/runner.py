@@ -100,9 +100,11 @@ class ProgramRun:
         except TaskQuit:
             pass
         finally:
-            self.done.set()
-            if self._on_end is not None:
-                self._on_end(self)
+            try:
+                if self._on_end is not None:
+                    self._on_end(self)  # before done: whoever waits for the end sees its consequences
+            finally:
+                self.done.set()
 
     @property
     def running(self) -> bool:
