@@ -3,9 +3,11 @@
 A script alternates expected events with actions. Events: ``('line', LINE, FUNCTION, REASON)``,
 ``('return', FUNCTION, VALUE, CALLER_LINE)``, ``('exception', LINE, FUNCTION, ERROR_NUMBER)``. Actions that
 look or change state come first, then one resuming action (step, next, finish, walk, continue, quit).
-Set ``DRY_RUN = True`` to print the events actually seen, in the same form, instead of asserting.
+Set ``DRY_RUN = True`` (or the environment variable SPEL_DEBUGGER_DRY_RUN=1, with ``pytest -s``) to print the
+events actually seen, in the same form, instead of asserting.
 """
 import io
+import os
 
 import numpy as np
 import pytest
@@ -18,7 +20,7 @@ from spel.interp.program import Program
 from spel.kinematics.robot import load_robot
 from spel.syntax.parser import parse_text
 
-DRY_RUN = False
+DRY_RUN = os.environ.get("SPEL_DEBUGGER_DRY_RUN") == "1"
 RESUMING = {"step", "next", "finish", "walk", "continue", "quit"}
 
 #: Line numbers are the comments' numbers.
@@ -300,3 +302,14 @@ def test_next_runs_a_gosub_through_step_enters_it():
         ("line", 9, "main", "next"), ("next",),
         ("line", 4, "main", "next"), ("continue",),
     ])
+
+
+def test_an_error_deep_in_blocks_stops_once():
+    src = ("Function main\n    Integer i, k\n    If k = 0 Then\n        For i = 1 To 3\n            Do\n"
+           "                k = i / (i - 2)\n            Loop Until k <> 0\n        Next\n    EndIf\nFend\n")
+    with pytest.raises(SpelError) as err:
+        run_script(src, [
+            ("line", 3, "main", "step"), ("continue",),
+            ("exception", 6, "main", 2242), ("expect", "i", 2), ("continue",),  # i = 1 gives k = -1 first
+        ])
+    assert err.value.number == 2242
