@@ -143,6 +143,9 @@ class Controller:
         self.curves: dict[str, CurveDef] = {}
         self.till_default = None  # AST condition of the Till statement
         self.sense_default = None
+        self.find_default = None
+        self.posfound = False  # Find: the condition held during the last motion that had Find
+        self.findpos: Point | None = None
         self.js = False  # Jump ... Sense stopped above the target
         self.tillon = False  # the last motion was stopped by Till
         self.points: dict[int, Point] = {}
@@ -501,6 +504,11 @@ class Controller:
             dmax = self.robot.amax * self.speeds().decel / 100.0
             tail = joint_stop(np.vstack([self._q_prev[None], self.q[None]]), 1, self._q_prev, self.dt, dmax)
         self._replace_future(run, tail)
+
+    def find_latch(self):
+        """Find: the condition held now; latch the position (PosFound, FindPos), the motion goes on."""
+        self.posfound = True
+        self.findpos = self.here()
 
     def sense_stop(self, run: MotionRun, at_tick: int):
         """Jump ... Sense: the condition held before the descent, so the robot stays above the target."""

@@ -186,3 +186,35 @@ def test_till_statement_sets_the_condition_a_bare_till_uses():
     out, ctl, _ = run_source(src)
     flag, y = out.split()
     assert flag == "True" and float(y) == pytest.approx(-100.0, abs=1e-9)  # true at the start: no motion
+
+
+def test_find_latches_the_position_without_stopping():
+    src = ("Function main\n Motor On\n Power High\n SpeedS 100\n AccelS 1000\n"
+           " Go XY(300, -100, 400, 0, 0, 180)\n Xqt 2, setter\n"
+           " Move XY(300, 100, 400, 0, 0, 180) Find MemSw(2) = On\n"
+           " Print PosFound, \" \", CY(FindPos), \" \", CY(Here)\nFend\n"
+           "Function setter\n Wait 1.1\n MemOn 2\nFend\n")
+    out, _, _ = run_source(src)
+    found, y_found, y_end = out.split()
+    # at 1.1 s: 5 mm of acceleration then 1.0 s at 100 mm/s: y = -100 + 105 = 5
+    assert found == "True" and float(y_found) == pytest.approx(5.0, abs=1e-6)
+    assert float(y_end) == pytest.approx(100.0, abs=1e-6)
+
+
+def test_bare_till_defaults_to_sw0_on():
+    import io
+
+    from spel.controller import Controller
+    from spel.interp.interpreter import Interpreter
+    from spel.interp.program import Program
+    from spel.kinematics.robot import load_robot
+    from spel.syntax.parser import parse_text
+
+    src = ("Function main\n Motor On\n Power High\n SpeedS 100\n AccelS 1000\n"
+           " Go XY(300, -100, 400, 0, 0, 180)\n Move XY(300, 100, 400, 0, 0, 180) Till\n Print TillOn\nFend\n")
+    for sw0, expected in ((0, "False"), (1, "True")):
+        ctl = Controller(load_robot("cx4"))
+        ctl.inputs[0] = sw0
+        out = io.StringIO()
+        Interpreter(Program.build([parse_text(src, "t.prg")]), ctl, out=out).run()
+        assert out.getvalue().strip() == expected

@@ -30,12 +30,13 @@ def _clock(interp):
 
 
 def _condition(interp, frame, expr, default, what):
-    """The condition of Till/Sense: the modifier's own expression, or the default set by the statement."""
+    """The condition of Till/Find/Sense: the modifier's own expression, else the one the statement set, else
+    the power-on default ``Sw(0) = On``."""
     if expr is None:
         return None
     if expr is True:
         if default is None:
-            return None
+            return lambda: interp.ctl.inputs.get(0, 0) == 1
         expr = default
     return lambda: V.truth(interp.eval(expr, frame))
 
@@ -79,8 +80,6 @@ def exec_motion(interp, stmt: A.Motion, frame):
     m = stmt.mods
     if m.sync:
         raise SpelRuntimeError(3006, f"{stmt.command.capitalize()} SYNC (multi-robot) is not emulated")
-    if m.find:
-        raise SpelRuntimeError(3006, f"{stmt.command.capitalize()} Find is not emulated yet")
     if m.parallel:
         _check_parallel(stmt)
         if _uses_here(stmt.targets):
@@ -102,11 +101,11 @@ def exec_motion(interp, stmt: A.Motion, frame):
         kw["limz"] = float(V.number(interp.eval(m.limz, frame)))
         if stmt.command != "jump":
             kw.pop("limz")  # LimZ has no effect on Jump3/Jump3CP
-    run_motion(interp, frame, stmt.command, targets, stmt.span.line, till=m.till, sense=m.sense,
+    run_motion(interp, frame, stmt.command, targets, stmt.span.line, till=m.till, sense=m.sense, find=m.find,
                parallel=m.parallel, **kw)
 
 
-def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, parallel=(), **kw):
+def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, find=None, parallel=(), **kw):
     """Start a motion and wait for it as the module docstring says."""
     _clock(interp)
     ctl, sched = interp.ctl, interp.sched
@@ -116,13 +115,26 @@ def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, 
     run = ctl.motion(command, targets, line=line, now_tick=sched.tick, **kw)
     till_cond = _condition(interp, frame, till, ctl.till_default, "Till")
     sense_cond = _condition(interp, frame, sense, ctl.sense_default, "Sense") if command == "jump" else None
+    find_cond = _condition(interp, frame, find, ctl.find_default, "Find")
+    ctl.posfound = False if find_cond is not None else ctl.posfound
+
+    def watched():
+        """The conditions still watched: Till until it stopped the motion, Find until it latched."""
+        till_on = till_cond is not None and not ctl.tillon
+        find_on = find_cond is not None and not ctl.posfound
+        return till_on, find_on
 
     def wait_motion(tick):
-        """Wait until ``tick`` (within the motion); a Till condition seen on the way stops the motion."""
+        """Wait until ``tick`` (within the motion); Till seen on the way stops the motion, Find latches."""
         while sched.tick < min(tick, run.end_tick):
-            if till_cond is not None and not ctl.tillon:
-                if sched.wait_until(till_cond, min(tick, run.end_tick) - sched.tick):
-                    ctl.stop_run(run, sched.tick)
+            till_on, find_on = watched()
+            if till_on or find_on:
+                cond = lambda: (till_on and till_cond()) or (find_on and find_cond())  # noqa: E731
+                if sched.wait_until(cond, min(tick, run.end_tick) - sched.tick):
+                    if find_on and find_cond():
+                        ctl.find_latch()
+                    if till_on and till_cond():
+                        ctl.stop_run(run, sched.tick)
                     continue
                 return
             sched.sleep_until(min(tick, run.end_tick))

@@ -302,6 +302,13 @@ def _till(interp, frame, stmt):
     interp.ctl.till_default = stmt.args[0]
 
 
+@command("find")
+def _find(interp, frame, stmt):
+    if len(stmt.args) != 1 or stmt.args[0] is None:
+        raise SpelRuntimeError(2264, "Find takes one condition")
+    interp.ctl.find_default = stmt.args[0]
+
+
 @command("sense")
 def _sense(interp, frame, stmt):
     if len(stmt.args) != 1 or stmt.args[0] is None:

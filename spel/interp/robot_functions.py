@@ -73,6 +73,18 @@ def _tillon(interp):
     return bool(interp.ctl.tillon)
 
 
+@values_fn("posfound", n=(0, 0))
+def _posfound(interp):
+    return bool(interp.ctl.posfound)
+
+
+@values_fn("findpos", n=(0, 0))
+def _findpos(interp):
+    if interp.ctl.findpos is None:
+        raise SpelRuntimeError(2532, "FindPos: no position has been found")
+    return interp.ctl.findpos
+
+
 @values_fn("local", n=(1, 1))
 def _local(interp, n):
     """``Local(n)``: local n as a point (its origin and rotation in base coordinates)."""
