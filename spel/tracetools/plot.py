@@ -29,22 +29,17 @@ def _pyplot():
 
 
 def _segments(trace):
-    """[(label, sample indices)] per motion (from the ``motion`` column, else from ``line``); still samples
-    are left out when the trace says which they are."""
+    """[(line, sample indices)] per motion (from the ``motion`` column, else where ``line`` changes); still
+    samples are left out when the trace says which they are."""
     n = len(trace)
+    line = trace["line"].astype(int) if "line" in trace else np.zeros(n, int)
     if "motion" in trace:
         m = trace["motion"].astype(int)
-        out = []
-        for k in np.unique(m[m > 0]):
-            idx = np.flatnonzero(m == k)
-            line = int(trace["line"][idx[0]]) if "line" in trace else 0
-            out.append((f"motion {k} (line {line})", idx))
-        return out
+        return [(int(line[idx[0]]), idx) for idx in (np.flatnonzero(m == k) for k in np.unique(m[m > 0]))]
     if "line" in trace:
-        line = trace["line"].astype(int)
         cuts = np.flatnonzero(np.diff(line) != 0) + 1
-        return [(f"line {line[i[0]]}", i) for i in np.split(np.arange(n), cuts) if len(i) and line[i[0]]]
-    return [("trace", np.arange(n))]
+        return [(int(line[i[0]]), i) for i in np.split(np.arange(n), cuts) if len(i) and line[i[0]]]
+    return [(0, np.arange(n))]
 
 
 def _mark_motions(ax, trace, with_labels=True):
@@ -119,32 +114,39 @@ def _equal_3d(ax, xyz):
     ax.set_box_aspect((1, 1, 1))
 
 
-def _plot_3d(trace, plt, xyz, segments, title, frame):
+def _plot_3d(trace, plt, xyz, segments, title, frame, tag=lambda idx: "", also=None):
+    """3-D paths, one colour per source line (a line run several times, e.g. in a loop, keeps its colour)."""
     fig = plt.figure(figsize=(8.5, 8))
     ax = fig.add_subplot(projection="3d")
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for k, (label, idx) in enumerate(segments):
+    labels = [(f"line {ln}" if ln else "trace") + tag(idx) for ln, idx in segments]
+    groups = list(dict.fromkeys(labels))
+    seen = set()
+    for label, (_, idx) in zip(labels, segments):
+        count = labels.count(label)
+        legend = None if label in seen else label + (f" ({count} motions)" if count > 1 else "")
+        seen.add(label)
         p = xyz[idx]
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], lw=2, color=colours[k % len(colours)], label=label)
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], lw=2, color=colours[groups.index(label) % len(colours)], label=legend)
     starts = np.array([xyz[idx[0]] for _, idx in segments])
     ends = np.array([xyz[idx[-1]] for _, idx in segments])
     ax.scatter(*starts.T, color="g", s=25, marker="o", label="motion start", depthshade=False)
     ax.scatter(*ends.T, color="r", s=25, marker="s", label="motion end", depthshade=False)
-    _equal_3d(ax, np.vstack([xyz[i] for _, i in segments]))
+    pts = [xyz[i] for _, i in segments] + ([np.asarray(also, dtype=float)] if also is not None else [])
+    _equal_3d(ax, np.vstack(pts))
     ax.set_xlabel(f"X {frame} (mm)")
     ax.set_ylabel(f"Y {frame} (mm)")
     ax.set_zlabel(f"Z {frame} (mm)")
     ax.set_title(title)
-    ax.legend(loc="upper left", fontsize=8)
     return fig
 
 
 def plot_path(trace, plt):
     xyz = trace.matrix(["x", "y", "z"])
-    segs = _segments(trace)
-    if not segs:
-        segs = [("trace", np.arange(len(trace)))]
-    return _plot_3d(trace, plt, xyz, segs, _title(trace, "TCP path (robot coordinates)"), "robot")
+    segs = _segments(trace) or [(0, np.arange(len(trace)))]
+    fig = _plot_3d(trace, plt, xyz, segs, _title(trace, "TCP path (robot coordinates)"), "robot")
+    fig.axes[0].legend(loc="upper left", fontsize=8)
+    return fig
 
 
 def _ecp_path(trace) -> np.ndarray:
@@ -161,9 +163,10 @@ def plot_ecp(trace, plt):
         raise SpelError(7010, f"{trace.path} has no ECP motion (no sample with an ECP in its 'ecp' column)")
     sel = trace["ecp"] != 0
     e = _ecp_path(trace)
-    segs = [(label, idx[sel[idx]]) for label, idx in _segments(trace)]
-    segs = [(f"{label}, ECP {int(trace['ecp'][idx[0]])}", idx) for label, idx in segs if len(idx)]
-    fig = _plot_3d(trace, plt, e, segs, _title(trace, "ECP path seen from the held part (Tool frame)"), "part")
+    segs = [(ln, idx[sel[idx]]) for ln, idx in _segments(trace)]
+    segs = [(ln, idx) for ln, idx in segs if len(idx)]
+    fig = _plot_3d(trace, plt, e, segs, _title(trace, "ECP path seen from the held part (Tool frame)"), "part",
+                   tag=lambda idx: f", ECP {int(trace['ecp'][idx[0]])}", also=np.zeros((1, 3)))
     ax = fig.axes[0]
     ax.scatter([0], [0], [0], color="k", marker="+", s=60, label="part frame origin (TCP)", depthshade=False)
     ax.legend(loc="upper left", fontsize=8)
