@@ -21,7 +21,7 @@ from spel.kinematics.robot import load_robot
 from spel.syntax.parser import parse_text
 
 DRY_RUN = os.environ.get("SPEL_DEBUGGER_DRY_RUN") == "1"
-RESUMING = {"step", "next", "finish", "walk", "continue", "quit"}
+RESUMING = {"step", "next", "until", "finish", "walk", "continue", "quit"}
 
 #: Line numbers are the comments' numbers.
 TWICE = """\
@@ -79,6 +79,11 @@ class ScriptTracer(Tracer):
             self.set_next(task, frame)
         elif kind == "finish":
             self.set_return(task, frame)
+        elif kind == "until":
+            self.set_until(task, frame, args[0])
+        elif kind == "delete_all":
+            for n in list(self.bpbynumber):
+                self.delete_breakpoint(n)
         elif kind == "walk":
             self.set_walk(task)
         elif kind == "continue":
@@ -313,3 +318,16 @@ def test_an_error_deep_in_blocks_stops_once():
             ("exception", 6, "main", 2242), ("expect", "i", 2), ("continue",),  # i = 1 gives k = -1 first
         ])
     assert err.value.number == 2242
+
+
+def test_until_leaves_a_loop():
+    run_script(TWICE, [
+        ("line", 9, "main", "step"), ("break", 11), ("continue",),
+        ("line", 11, "main", "break"), ("delete_all",), ("until", 12),
+        ("line", 13, "main", "until"), ("expect", "s", 6), ("continue",),
+    ])
+    run_script(TWICE, [  # until in a function that returns first: stops in the caller
+        ("line", 9, "main", "step"), ("break", 3), ("continue",),
+        ("line", 3, "Twice", "break"), ("delete_all",), ("until", 99),
+        ("line", 11, "main", "step"), ("expect", "i", 2), ("continue",),
+    ])

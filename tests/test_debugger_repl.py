@@ -440,3 +440,16 @@ def test_run_again_keeps_the_breakpoints(tmp_path, monkeypatch, capsys):
     assert out.count("Breakpoint 1, Inv (t.prg:2)\n") == 2
     assert "(spel) run\n> t.prg:6 main\n-> y = Inv(0)\n(spel) c\nBreakpoint 1, Inv (t.prg:2)\n" in out
     assert out.endswith("(spel) p x\n0\n(spel) q\n")
+
+
+def test_until_runs_the_rest_of_the_loop(tmp_path, monkeypatch, capsys):
+    rc, out = debug(tmp_path, monkeypatch, capsys, "b 15\nc\ndelete\nuntil\np i, s\nuntil 10\nc\n")
+    assert block("""
+        (spel) until
+        > t.prg:17 main
+        -> total = s
+        (spel) p i, s
+        4, 12
+        (spel) until 10
+        *** "until" needs a line after the current one (17)
+        """) in out

@@ -11,7 +11,7 @@ The tracer decides with :meth:`Tracer.stop_here` (stepping) and :meth:`Tracer.br
 calls a ``user_*`` hook. Front ends (the REPL in :mod:`spel.debugger.repl`, a remote server, an editor) override
 those hooks; a hook that blocks pauses the whole program, because only one task runs at a time and the
 simulated clock only moves when a task waits. Inside a hook the front end calls one of ``set_step``,
-``set_next``, ``set_return``, ``set_walk``, ``set_continue`` or ``set_quit`` and returns.
+``set_next``, ``set_until``, ``set_return``, ``set_walk``, ``set_continue`` or ``set_quit`` and returns.
 
 Conventions (docs/semantics.md, "Debugger"):
 
@@ -121,9 +121,10 @@ class Tracer:
 
     # ---- stepping state: one place, as bdb's _set_stopinfo ----------------------------------------------
     def _set_stopinfo(self, mode: str, task=None, frame=None):
-        """``mode``: step | next | return | walk | continue; ``task``: the task that steps (None: any);
-        ``frame``: for next, the frame whose statements stop; for return, the frame to run out of."""
+        """``mode``: step | next | until | return | walk | continue; ``task``: the task that steps (None: any);
+        ``frame``: for next and until, the frame whose statements stop; for return, the frame to run out of."""
         self._mode, self._task, self._frame = mode, task, frame
+        self._until_line = 0
         self._walk_armed = False
         self._gosubs = 0  # next over a GoSub: subroutine levels still to return from
 
@@ -137,6 +138,12 @@ class Tracer:
         self._set_stopinfo("next", task, frame)
         if isinstance(frame.stmt, A.GoSub):
             self._gosubs = 1
+
+    def set_until(self, task, frame, line: int):
+        """Stop at the first statement of ``frame`` on ``line`` or after it (or in the caller once it returns):
+        the way out of a loop."""
+        self._set_stopinfo("until", task, frame)
+        self._until_line = line
 
     def set_return(self, task, frame):
         """Run until ``frame`` returns; stop in its caller."""
@@ -192,6 +199,8 @@ class Tracer:
                     self._gosubs -= 1
                 return False
             return True
+        if mode == "until":
+            return frame is self._frame and stmt.span.line >= self._until_line
         if mode == "walk":
             if self._walk_armed:
                 return True
@@ -273,7 +282,7 @@ class Tracer:
             return
         if frame is not self._frame:
             return
-        if self._mode == "next" or task.number in self._pending:
+        if self._mode in ("next", "until") or task.number in self._pending:
             self.set_step(task)  # left the frame (returned, or an error unwinds it): stop at the next statement
             return
         if self._mode == "return":

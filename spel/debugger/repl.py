@@ -26,9 +26,9 @@ HISTORY_FILE = "~/.spel_history"
 CONTEXT_LINES = 5  # list shows this many lines either side
 
 #: The order ``help`` lists the commands in.
-HELP_ORDER = ("step", "next", "finish", "walk", "continue", "break", "tbreak", "delete", "disable", "enable",
-              "condition", "ignore", "print", "where", "up", "down", "list", "locals", "globals", "here", "tasks",
-              "io", "shell", "run", "help", "quit")
+HELP_ORDER = ("step", "next", "until", "finish", "walk", "continue", "break", "tbreak", "delete", "disable",
+              "enable", "condition", "ignore", "print", "where", "up", "down", "list", "locals", "globals", "here",
+              "tasks", "io", "shell", "run", "help", "quit")
 
 
 class Debugger(Tracer, cmd.Cmd):
@@ -297,6 +297,21 @@ class Debugger(Tracer, cmd.Cmd):
         if self._need_stop():
             self.set_next(self.task, self.frame)
             return 1
+
+    def do_until(self, arg):
+        """unt(il) [LINE]
+
+        Run until a statement of this function on a line after the current one (or on LINE or after) is
+        reached, or the function returns: the way out of a loop."""
+        if not self._need_stop():
+            return None
+        current = self._where_of(self.frame)[1]
+        line = _count(arg) if arg.strip() else current + 1
+        if arg.strip() and line <= current:
+            self.error(f'"until" needs a line after the current one ({current})')
+            return None
+        self.set_until(self.task, self.frame, line)
+        return 1
 
     def do_finish(self, arg):
         """fin(ish)
@@ -673,6 +688,7 @@ class Debugger(Tracer, cmd.Cmd):
     # ---- aliases ----------------------------------------------------------------------------------------
     do_s = do_step
     do_n = do_next
+    do_unt = do_until
     do_fin = do_finish
     do_c = do_cont = do_continue
     do_q = do_exit = do_quit
