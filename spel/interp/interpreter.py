@@ -468,8 +468,10 @@ class Interpreter:
         self.traps[n] = (frame.task, frame, stmt.args[1], stmt.action, stmt.target, stmt.span)
 
     def _check_traps(self, frame):
-        for n in sorted(self.traps):
-            task, tframe, cond, action, target, span = self.traps[n]
+        for n, trap in sorted(self.traps.items()):
+            if self.traps.get(n) is not trap:  # fired or re-armed by a handler meanwhile
+                continue
+            task, tframe, cond, action, target, span = trap
             if action != "xqt" and (task is not frame.task or (action == "goto" and tframe is not frame)):
                 continue
             if not V.truth(self.eval(cond, tframe)):

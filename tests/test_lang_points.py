@@ -1,0 +1,136 @@
+"""Points as data: constructors, offsets, flags, locals, setters, labels, pallets, .pts round trip.
+Expected coordinates are worked out by hand (comments)."""
+from __future__ import annotations
+
+import pytest
+
+from helpers import run_source
+from spel.errors import SpelError
+from spel.points import parse_pts, read_pts
+
+PTS = """ENVT0100,LM:0,DS:0,CS:0,MA:0,EI:
+sVersion="2.0.0"
+nNumberOfJoints=6
+nNumberOfPoints=2
+Point0 {
+\tnNumber=3
+\tsLabel="pick"
+\tsDescription=""
+\tnUndefined=0
+\trX=100
+\trY=200
+\trZ=-50
+\trU=90
+\trV=0
+\trW=180
+\tnLocal=0
+\tnHand=2
+\tnElbow=1
+\tnWrist=0
+\tnJ4Flag=0
+\tnJ6Flag=0
+}
+Point1 {
+\tnNumber=7
+\tsLabel="取料点"
+\trX=1
+\trY=2
+\trZ=3
+\tnLocal=0
+}
+"""
+
+
+def lines(body: str, points: str | None = None) -> list[str]:
+    out, _, _ = run_source(f"Function main\n{body}\nFend\n", points=points)
+    return out.splitlines()
+
+
+def test_offsets_absolutes_and_flags_apply_in_order():
+    assert lines("P1 = XY(100, 200, 300, 0, 0, 0)\nP2 = P1 +X(10) -Y(20) :Z(5) /L\nPrint P2") == \
+        ["XY(110.000, 180.000, 5.000, 0.000, 0.000, 0.000) /L /0"]
+
+
+def test_tool_offsets_follow_the_points_orientation():
+    # U = 90: the point's X axis is the base's +Y, so +TLX(10) moves +10 in Y; its Z is the base's Z
+    assert lines('P1 = XY(0, 0, 0, 90, 0, 0)\nP2 = P1 +TLX(10) +TLZ(-4)\n'
+                 'Print FmtStr$(CX(P2), "0.000"), " ", FmtStr$(CY(P2), "0.000"), " ", FmtStr$(CZ(P2), "0.000")') == \
+        ["0.000 10.000 -4.000"]
+
+
+def test_point_plus_point_and_setters():
+    assert lines("P1 = XY(1, 2, 3, 4, 5, 6) /R\nP2 = XY(10, 20, 30, 0, 0, 0)\nP3 = P1 + P2\nPrint P3\n"
+                 "P4 = P2 - P1\nPrint CX(P4), \" \", CW(P4)\nCX(P1) = 25.5\nCY(P1) = CY(P1) + 5\nPrint P1") == \
+        ["XY(11.000, 22.000, 33.000, 4.000, 5.000, 6.000) /R /0", "9 -6",
+         "XY(25.500, 7.000, 3.000, 4.000, 5.000, 6.000) /R /0"]
+
+
+def test_bare_point_lists_and_locals():
+    assert lines("P1 = 300, 200, -50, 100/L\nPrint P1\nP2 = 1, 2, 3, 0, 0, 0 /R /2\nPrint P2\n"
+                 "P3 = XY(5, 6, 7, 0) /1\nPrint P3") == [
+        "XY(300.000, 200.000, -50.000, 100.000, 0.000, 0.000) /L /0",
+        "XY(1.000, 2.000, 3.000, 0.000, 0.000, 0.000) /R /2",
+        "XY(5.000, 6.000, 7.000, 0.000, 0.000, 0.000) /1"]
+
+
+def test_p_of_n_pdef_pdel_and_undefined_points():
+    assert lines("Integer i\nFor i = 1 To 3\n P(i) = XY(i, 0, 0, 0)\nNext\nPrint CX(P(2)), \" \", PDef(P3), \" \", "
+                 "PDef(P4)\nPDel 2, 3\nPrint PDef(P2), \" \", PDef(P(3)), \" \", PDef(P1)") == \
+        ["2 True False", "False False True"]
+    with pytest.raises(SpelError) as ei:
+        lines("Print CX(P77)")
+    assert ei.value.number == 7007
+
+
+def test_labels_from_the_point_file_including_chinese():
+    assert lines("Print CX(pick), \" \", CU(pick)\nPrint 取料点\npick = pick +Z(10)\nPrint CZ(P3)", points=PTS) == \
+        ["100 90", "XY(1.000, 2.000, 3.000, 0.000, 0.000, 0.000) /0", "-40"]
+
+
+def test_ja_gives_the_fk_pose_and_joint_values():
+    # CX4 at zero joints: the flange is at (0, 412.5, 610) mm (reference §6.1)
+    assert lines("P1 = JA(0, 0, 0, 0, 0, 0)\nPrint CX(P1), \" \", CY(P1), \" \", CZ(P1), \" \", PAgl(P1, 3)") == \
+        ["0 412.5 610 0"]
+
+
+def test_here_and_here_statement():
+    assert lines("Here P5\nP6 = Here\nPrint CY(P5), \" \", CZ(P6)") == ["412.5 610"]
+
+
+def test_pallet_three_and_four_corners():
+    body = ("Pallet 1, XY(0, 0, 0, 90), XY(20, 0, 0, 0), XY(0, 30, 0, 0), 3, 4\n"
+            "Print CX(Pallet(1, 5)), \" \", CY(Pallet(1, 5)), \" \", CU(Pallet(1, 5))\n"
+            "Print CX(Pallet(1, 3, 4)), \" \", CY(Pallet(1, 3, 4))\n"
+            "Pallet 2, XY(0, 0, 0, 0), XY(30, 0, 0, 0), XY(0, 20, 0, 0), XY(40, 30, 0, 0), 4, 3\n"
+            "Print FmtStr$(CX(Pallet(2, 6)), \"0.0000\"), \" \", FmtStr$(CY(Pallet(2, 6)), \"0.0000\")")
+    # 3 columns: index 5 is column 2, row 2 -> (0.5 * 20, 1/3 * 30) = (10, 10), U of Pi = 90
+    # four corners, 4 x 3: index 6 is column 2, row 2 -> a = 1/3, b = 1/2, bilinear: x = 5 + 20/3, y = 20/3 + 5
+    assert lines(body) == ["10 10 90", "20 30", "11.6667 11.6667"]
+    with pytest.raises(SpelError) as ei:
+        lines("Pallet 1, XY(0, 0, 0, 0), XY(1, 0, 0, 0), XY(0, 1, 0, 0), 2, 2\nPrint Pallet(1, 5)")
+    assert ei.value.number == 2264
+    with pytest.raises(SpelError) as ei:
+        lines("Print Pallet(3, 1)")
+    assert ei.value.number == 2238
+    assert lines("Pallet Outside, 1, XY(0, 0, 0, 0), XY(10, 0, 0, 0), XY(0, 10, 0, 0), 2, 2\n"
+                 "Print CX(Pallet(1, 3, 1))") == ["20"]
+
+
+def test_savepoints_loadpoints_round_trip(tmp_path):
+    src = (f'Function main\n  P1 = XY(1.5, -2.25, 3, 10, 20, 30) /L /B /F /1\n  P3 = pick\n'
+           f'  SavePoints "{tmp_path}/out.pts"\n  ClearPoints\n  Print PDef(P1)\n  LoadPoints "{tmp_path}/out.pts"\n'
+           f'  Print P1\n  Print CX(pick)\nFend\n')
+    out, ctl, _ = run_source(src, points=PTS)
+    assert out.splitlines() == ["False", "XY(1.500, -2.250, 3.000, 10.000, 20.000, 30.000) /L /B /F /1", "100"]
+    again = read_pts(tmp_path / "out.pts")
+    assert again[7].label == "取料点" and again[3].label == "pick"
+    assert again == parse_pts((tmp_path / "out.pts").read_text(encoding="utf-8"))
+
+
+def test_malformed_point_file_is_7003_with_line():
+    with pytest.raises(SpelError) as ei:
+        parse_pts("Point0 {\n\tnNumber=1\n\trX=abc\n}\n", "bad.pts")
+    assert ei.value.number == 7003 and ei.value.span.line == 1
+    with pytest.raises(SpelError) as ei:
+        parse_pts("Point0 {\n\tnNumber=1\n", "bad.pts")
+    assert ei.value.number == 7003
