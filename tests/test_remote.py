@@ -612,3 +612,18 @@ def test_program_error_puts_the_controller_in_error(client):
     assert client.q("$Start,1") == "!Start,20"
     assert client.q("$Reset") == "#Reset,0"
     assert client.q("$Start,1") == "#Start,0"
+
+
+def test_one_connection_can_abort_its_own_execute(project):
+    """Single-connection clients send $Abort on the socket that waits for the Execute's reply."""
+    rc, srv = make_server(project, realtime=True)
+    with srv:
+        c = Client(srv.port, login="")
+        c.send(b'$Execute,"Call slow"\r\n$Execute,"Print 1"\r\n')  # pipelined: the second is refused, in order
+        assert c.line() == "!Execute,21"
+        assert c.status()["Running"]  # answered while the Execute runs
+        assert c.q("$GetCurRobot") == "!GetCurRobot,21"
+        c.send(b"$Abort\r\n")
+        assert sorted([c.line(), c.line()]) == ["!Execute,99", "#Abort,0"]  # the two replies may cross
+        assert c.q('$Execute,"Print 2"') == '#Execute,"2"'
+        c.close()

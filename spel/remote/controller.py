@@ -84,8 +84,27 @@ class RemoteController:
             req = P.parse_line(line)
         except ProtocolError as e:
             return P.reply_error(e.command, e.code)
+        return self._guarded(req, line, lambda: self._dispatch(conn, req))
+
+    def handle_long(self, conn: Connection, line: str):
+        """Like :meth:`handle`, in two steps for ``$Execute``/``$Home``: returns ``(reply, None)`` when the request
+        is answered at once (refused, or not a long command), else ``(None, job)`` with the controller already
+        claimed (later requests see it busy) and ``job() -> reply`` to run, in any thread."""
         try:
-            return self._dispatch(conn, req)
+            req = P.parse_line(line)
+        except ProtocolError as e:
+            return P.reply_error(e.command, e.code), None
+        if req.command not in ("Execute", "Home") or not conn.logged_in:
+            return self.handle(conn, line), None
+        claimed = []
+        reply = self._guarded(req, line, lambda: claimed.append(self._claim(req)) or "")
+        if not claimed:
+            return reply, None
+        return None, lambda: self._guarded(req, line, lambda: self._run_claimed(req, claimed[0]))
+
+    def _guarded(self, req: Request, line: str, fn) -> str:
+        try:
+            return fn()
         except ProtocolError as e:
             return P.reply_error(req.command, e.code)
         except SpelError as e:
@@ -362,6 +381,10 @@ class RemoteController:
 
     # -- Execute and Home: long, outside the lock -----------------------------------------------------------
     def _busy_command(self, req: Request) -> str:
+        return self._run_claimed(req, self._claim(req))
+
+    def _claim(self, req: Request) -> str:
+        """Check an Execute/Home and mark the controller busy; returns the statement to run."""
         if req.command == "Execute":
             raw = req.raw.strip()
             if len(raw) < 2 or raw[0] != '"' or raw[-1] != '"':
@@ -378,6 +401,9 @@ class RemoteController:
             self.executing = True
             self._abort = False
             self.console.task.quit = False
+        return text
+
+    def _run_claimed(self, req: Request, text: str) -> str:
         try:
             output = self._console(text)
             self.ctl.finish()  # a CP motion that handed over still runs to its end: the command completes

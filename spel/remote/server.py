@@ -2,7 +2,9 @@
 
 Each connection reads CR LF (or LF) framed lines, at most :data:`MAX_LINE` bytes; requests of one connection are
 answered in order, each in a worker thread (:meth:`RemoteController.handle` may take as long as a motion), so
-the event loop always keeps serving the other connections. Robustness rules (docs/semantics.md, "Remote
+the event loop always keeps serving the other connections. ``$Execute`` and ``$Home`` are the exception: their
+reply comes when they end, and meanwhile the same connection is answered (``$GetStatus``, ``$Abort``; 21 for
+the rest), as a single-connection client of the real controller expects. Robustness rules (docs/semantics.md, "Remote
 Ethernet"):
 
 * a line longer than ``max_line`` is answered ``!,99`` once and its bytes are discarded up to the next LF;
@@ -84,6 +86,8 @@ class RemoteServer:
 
     async def _serve(self, conn: Connection, reader, writer):
         buf = bytearray()
+        lock = asyncio.Lock()  # one reply at a time on this connection
+        pending: set = set()  # long requests (Execute, Home) still running
         discarding = False  # inside an oversized line, until its LF
         timeout = self.idle_timeout or None
         while True:
@@ -101,7 +105,8 @@ class RemoteServer:
                     if len(buf) > self.max_line:
                         if not discarding:
                             log.warning("%s: line longer than %d bytes", conn.peer, self.max_line)
-                            await self._send(writer, P.reply_error("", P.SYSTEM))
+                            async with lock:
+                                await self._send(writer, P.reply_error("", P.SYSTEM))
                             discarding = True
                         buf.clear()
                     break
@@ -109,12 +114,42 @@ class RemoteServer:
                 del buf[:i + 1]
                 if discarding or len(line) > self.max_line:
                     if not discarding:
-                        await self._send(writer, P.reply_error("", P.SYSTEM))
+                        async with lock:
+                            await self._send(writer, P.reply_error("", P.SYSTEM))
                     discarding = False
                     continue
-                reply = await self._answer(conn, line.rstrip(b"\r"))
+                line = line.rstrip(b"\r")
+                if _is_long(line):  # answered when it ends; meanwhile this connection may GetStatus and Abort
+                    reply, job = await self._claim(conn, line)
+                    if job is not None:
+                        task = asyncio.ensure_future(self._answer_later(conn, job, line, writer, lock))
+                        pending.add(task)
+                        task.add_done_callback(pending.discard)
+                        continue
+                else:
+                    reply = await self._answer(conn, line)
                 if reply is not None:
+                    async with lock:
+                        await self._send(writer, reply)
+
+    async def _claim(self, conn, line: bytes):
+        """In order with the other requests: start a long one (claiming the controller) or refuse it."""
+        try:
+            text = line.decode("utf-8")
+        except UnicodeDecodeError:
+            return P.reply_error("", P.BAD_FORMAT), None
+        loop = asyncio.get_running_loop()
+        return await loop.run_in_executor(self.pool, self.controller.handle_long, conn, text)
+
+    async def _answer_later(self, conn, job, line: bytes, writer, lock):
+        reply = await asyncio.get_running_loop().run_in_executor(self.pool, job)
+        log.debug("%s: %s -> %s", conn.peer, line[:200], reply)
+        if reply is not None and not writer.is_closing():
+            try:
+                async with lock:
                     await self._send(writer, reply)
+            except (ConnectionError, OSError):
+                log.info("%s: gone before its reply to %s", conn.peer, line[:40])
 
     async def _answer(self, conn: Connection, line: bytes) -> str | None:
         if not line.strip():
@@ -132,6 +167,12 @@ class RemoteServer:
     async def _send(writer, reply: str):
         writer.write(reply.encode("utf-8", "replace") + TERMINATOR)
         await writer.drain()
+
+
+def _is_long(line: bytes) -> bool:
+    """``$Execute`` and ``$Home`` may run for long: they are answered when they end, out of line."""
+    head = line.split(b",", 1)[0].strip().lower()
+    return head in (b"$execute", b"$home")
 
 
 class ServerThread:
