@@ -480,7 +480,8 @@ class Controller:
         self._fmotion = np.full(n, index, np.int64)
         self._fkind = BLEND_KIND.get(command, "ptp")
         self.motions.append(MotionRecord(line, command, now_tick, n, traj.length, traj.duration))
-        handover = traj.handover if (cp or self.cp_on) and traj.error is None else n
+        early = cp or self.cp_on or command == "pass"  # Pass: the next statement runs before the last point
+        handover = traj.handover if early and traj.error is None else n
         run = MotionRun(command, line, now_tick, traj, n, min(max(handover, 1 if n else 0), n), traj.error, index,
                         blend)
         self.last_run = run

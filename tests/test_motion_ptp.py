@@ -115,3 +115,13 @@ def test_go_cp_blends_with_the_next_go():
     first, last = np.nonzero(moving > 0)[0][[0, -1]]
     assert (moving[first:last + 1] > 0).all()  # no stop at the junction
     assert np.allclose(q[-1], [40, 30, 0, 0, 0, 0], atol=1e-9)
+
+
+def test_pass_runs_the_next_statement_before_the_last_point_and_stops_before_another_motion():
+    src = ("Function main\n Motor On\n Power High\n Speed 30\n Accel 30, 30\n"
+           " Pass JA(40, 0, 0, 0, 0, 0), JA(40, 30, 0, 0, 0, 0)\n Print Agl(2)\n Go JA(0, 30, 0, 0, 0, 0)\nFend\n")
+    out, ctl, _ = run_source(src)
+    assert 0 < float(out) < 30 - 1e-6  # printed while still decelerating towards the last point
+    t, lines, q, _ = ctl.trace.arrays()
+    go = np.nonzero(lines == 8)[0]
+    assert np.allclose(q[go[0] - 1], [40, 30, 0, 0, 0, 0], atol=1e-9)  # the Go starts from the last point

@@ -2,7 +2,8 @@
 
 ``PLANNERS`` maps a SPEL+ motion command (lower case) to its planner ``f(MotionRequest) -> Trajectory``.
 A new motion command adds its planner module and one line here. ``BLEND_KIND`` says which motions blend with
-CP On: consecutive CP motions blend, and so do consecutive PTP motions; CP to PTP always stops first.
+CP On: consecutive CP motions blend, and so do consecutive PTP motions; CP to PTP always stops first. Pass
+always hands over before its last point and blends only with another Pass (any other motion stops first).
 """
 from __future__ import annotations
 
@@ -28,7 +29,7 @@ PLANNERS = {
     "cvmove": plan_curve,
 }
 
-BLEND_KIND = {"go": "ptp", "bgo": "ptp", "tgo": "ptp", "jump": "ptp", "pass": "ptp",
+BLEND_KIND = {"go": "ptp", "bgo": "ptp", "tgo": "ptp", "jump": "ptp", "pass": "pass",
               "move": "cp", "bmove": "cp", "tmove": "cp", "arc": "cp", "arc3": "cp", "jump3": "cp",
               "jump3cp": "cp", "cvmove": "cp"}
 

@@ -144,10 +144,7 @@ def plan_jump3(req: MotionRequest) -> Trajectory:
     cp = req.command == "jump3cp"
     line = dict(command="move")
     dep = plan_cartesian(_sub(req, req.q0, d, speeds=req.speeds.depart(), **line))
-    if dep.error is not None or dep.ticks == 0:
-        qd = dep.q[-1] if dep.ticks else req.q0
-    else:
-        qd = dep.q[-1]
+    qd = dep.q[-1] if dep.ticks else req.q0
     if dep.error is not None:
         return compose(req, dep, _empty(req, qd), None, "cp")
     if cp:
