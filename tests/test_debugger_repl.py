@@ -167,6 +167,7 @@ def test_statements_change_a_variable_and_move_the_robot(tmp_path, monkeypatch, 
         b 22
         c
         !s = 99
+        !Go XY(5000, 0, 0, 0, 90, 0)
         c
         here
         !Go P1 +Z(-50)
@@ -175,7 +176,8 @@ def test_statements_change_a_variable_and_move_the_robot(tmp_path, monkeypatch, 
         c
         """)
     assert rc == 0
-    assert "(spel) !s = 99\n(spel) c\ns = 99\n" in out
+    assert "(spel) !s = 99\n(spel) !Go XY(5000, 0, 0, 0, 90, 0)\n*** error 2559: " in out  # motor off: refused
+    assert "(spel) c\ns = 99\n" in out
     lines = out.splitlines()
     at_p1 = lines.index("(spel) here") + 1
     assert lines[at_p1].startswith("XY(300.000, 0.000, 400.000, 0.000, 90.000, 0.000) ")
@@ -378,7 +380,7 @@ def test_bad_commands_say_why_and_the_session_goes_on(tmp_path, monkeypatch, cap
                  "*** No program file x.prg", "*** Usage: print EXPRESSION", "*** No breakpoint number 9",
                  "*** Oldest function", '*** "finish" is not meaningful in the outermost function'):
         assert text in out
-    assert "*** <debugger>:1:" in out and "error 3000" in out  # p 1 + : a syntax error
+    assert "(spel) p 1 +\n*** error 3000: unexpected end of line" in out  # the place is the typed line
     assert "done" in out
 
 

@@ -20,7 +20,8 @@ from ..interp.interpreter import run_in_big_stack
 from ..points import Point
 from ..syntax import ast as A
 from ..syntax.preprocess import read_source
-from .core import DebuggerQuit, Tracer, parse_expressions
+from ..console import COMMAND_FUNCTION
+from .core import DEBUG_FILE, DebuggerQuit, Tracer, parse_expressions
 
 HISTORY_FILE = "~/.spel_history"
 CONTEXT_LINES = 5  # list shows this many lines either side
@@ -185,7 +186,8 @@ class Debugger(Tracer, cmd.Cmd):
         try:
             return cmd.Cmd.onecmd(self, line)
         except SpelError as e:
-            self.error(e.format())
+            typed = e.span is not None and e.span.file in (DEBUG_FILE, COMMAND_FUNCTION)
+            self.error(f"error {e.number}: {e.message}" if typed else e.format())  # typed: the place is the line
         except ValueError as e:
             self.error(str(e))
         return None
