@@ -627,3 +627,13 @@ def test_one_connection_can_abort_its_own_execute(project):
         assert sorted([c.line(), c.line()]) == ["!Execute,99", "#Abort,0"]  # the two replies may cross
         assert c.q('$Execute,"Print 2"') == '#Execute,"2"'
         c.close()
+
+
+def test_a_long_execute_is_not_idle(project):
+    rc, srv = make_server(project, realtime=True, idle_timeout=0.1)
+    with srv:
+        c = Client(srv.port, login="")
+        assert c.q('$Execute,"Call slow"') == "#Execute,0"  # 0.4 s of waits, silent client: still connected
+        assert c.q("$GetVariable,finished") == "#GetVariable,1"
+        assert c.sock.recv(100) == b""  # then idle: closed
+        c.close()

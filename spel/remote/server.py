@@ -9,7 +9,8 @@ Ethernet"):
 
 * a line longer than ``max_line`` is answered ``!,99`` once and its bytes are discarded up to the next LF;
 * a line that is not UTF-8 is answered ``!,10`` (no ``$``) or ``!,12``; empty lines are ignored;
-* a connection idle for ``idle_timeout`` seconds (0 = never) is closed, as is any beyond ``max_clients``;
+* a connection idle for ``idle_timeout`` seconds (0 = never; a running Execute is not idle) is closed, as is any
+  beyond ``max_clients``;
 * a client that disconnects mid-command does not cancel the command: it completes, its reply is dropped.
 """
 from __future__ import annotations
@@ -94,6 +95,8 @@ class RemoteServer:
             try:
                 chunk = await asyncio.wait_for(reader.read(READ_CHUNK), timeout)
             except asyncio.TimeoutError:
+                if pending:  # not idle: an Execute of this connection is still running
+                    continue
                 log.info("%s: idle for %g s, closing", conn.peer, self.idle_timeout)
                 return
             if not chunk:
