@@ -47,6 +47,20 @@ Function main3
   n = 3
 Fend
 
+Function main4
+  Motor On
+  Xqt side
+  Go XY(300, 0, 400, 0, -90, -90)
+  Wait 0.25
+  n = 4
+Fend
+
+Function side
+  Wait 0.1
+  Print "side"
+  Wait 0.3
+Fend
+
 Function main7
   Motor On
   Go XY(300, 0, 400, 0, -90, -90)
@@ -636,4 +650,21 @@ def test_a_long_execute_is_not_idle(project):
         assert c.q('$Execute,"Call slow"') == "#Execute,0"  # 0.4 s of waits, silent client: still connected
         assert c.q("$GetVariable,finished") == "#GetVariable,1"
         assert c.sock.recv(100) == b""  # then idle: closed
+        c.close()
+
+
+@pytest.mark.parametrize("number, function", [(7, "main7"), (4, "main4")])
+def test_a_started_program_keeps_its_spel_run_cycle_time(project, number, function):
+    """The heartbeat never runs ahead of a task: the same ticks as the program run by ``spel run``."""
+    from spel.project import open_session
+
+    session = open_session([project], out=io.StringIO())
+    session.interpreter.run(function)
+    rc, srv = make_server(project)
+    with srv:
+        c = Client(srv.port, login="")
+        assert c.q(f"$Start,{number}") == "#Start,0"
+        assert wait_for(lambda: c.status()["Ready"])
+        assert rc.run.error is None
+        assert rc.run.interp.sched.tick == session.interpreter.sched.tick > 0
         c.close()
