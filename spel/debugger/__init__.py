@@ -1,1 +1,3 @@
-"""Step-through debugger (tracing core, REPL) and command window."""
+"""Step-through debugger: the tracing core (:mod:`.core`), the terminal command loop of ``spel debug``
+(:mod:`.repl`) and the core driven from another thread for servers and editors (:mod:`.threaded`). The Command
+Window engine is :mod:`spel.console`."""
