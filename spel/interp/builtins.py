@@ -304,11 +304,11 @@ def _hex(interp, x):
 
 @values_fn("fmtstr$", n=(2, 2))
 def _fmtstr(interp, x, fmt):
+    """``FmtStr$(x, "0.00")``: fixed decimals as many as the format's digits after the point; "-0.0" never."""
     fmt = _str(fmt)
-    if "." in fmt:
-        decimals = len(fmt.split(".")[1])
-        return f"{num(x):.{decimals}f}"
-    return f"{num(x):.0f}"
+    decimals = len(fmt.split(".", 1)[1]) if "." in fmt else 0
+    value = round(float(num(x)), decimals) + 0.0
+    return f"{value:.{decimals}f}"
 
 
 # ---- time ------------------------------------------------------------------------------------------------------

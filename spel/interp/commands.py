@@ -528,3 +528,23 @@ def input_spec(text: str) -> tuple[int, int]:
     if b < 0 or b > 65535 or v not in (0, 1):
         raise argparse.ArgumentTypeError(f"--input {text!r}: bit 0-65535, value 0 or 1")
     return b, v
+
+
+# ---- simulated inputs: the virtual I/O commands (SetSw bit, value / SetIn port, value / SetInW port, value) --
+@command("setsw")
+def _setsw(interp, frame, stmt):
+    """``SetSw bit, 0|1``: set a standard input (RC+ virtual I/O); lets a second task play the cell."""
+    bit, value = _values(interp, frame, stmt, 2, 2)
+    interp.ctl.inputs[_bitno(bit)] = 1 if _onoff(value, "SetSw") else 0
+
+
+@command("setin")
+def _setin(interp, frame, stmt):
+    port, value = _values(interp, frame, stmt, 2, 2)
+    _set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFF, 8)
+
+
+@command("setinw")
+def _setinw(interp, frame, stmt):
+    port, value = _values(interp, frame, stmt, 2, 2)
+    _set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFFFF, 16)
