@@ -125,3 +125,12 @@ def test_pass_runs_the_next_statement_before_the_last_point_and_stops_before_ano
     t, lines, q, _ = ctl.trace.arrays()
     go = np.nonzero(lines == 8)[0]
     assert np.allclose(q[go[0] - 1], [40, 30, 0, 0, 0, 0], atol=1e-9)  # the Go starts from the last point
+
+
+def test_weight_above_the_robots_payload_is_refused():
+    # CX4-A601S: 5 kg maximum load (reference robot data)
+    out, ctl, _ = run_source("Function main\n Weight 4.5, 50\n Inertia 0.05\nFend\n")
+    assert ctl.weight == (4.5, 50) and ctl.inertia == (0.05, 0.0)
+    with pytest.raises(SpelError) as err:
+        run_source("Function main\n Weight 6\nFend\n")
+    assert err.value.number == 2264 and err.value.span.line == 2

@@ -280,7 +280,7 @@ def _fine(interp, frame, stmt):
 @command("weight")
 def _weight(interp, frame, stmt):
     vals = [float(_num(v)) for v in _values(interp, frame, stmt, 1, 2)]
-    limit = interp.ctl.robot.max_load if hasattr(interp.ctl.robot, "max_load") else None
+    limit = interp.ctl.robot.max_load
     if vals[0] < 0 or (limit is not None and vals[0] > limit):
         raise SpelRuntimeError(2264, f"Weight {vals[0]:g} kg out of range")
     interp.ctl.weight = (vals[0], vals[1] if len(vals) > 1 else 0.0)

@@ -52,6 +52,7 @@ class RobotModel:
     pulses_per_unit: np.ndarray
     pin_model: object = field(repr=False)
     chain: JointChain = field(repr=False)
+    max_load: float | None = None  # kg (Weight above it is refused); None = not known
 
     @property
     def n(self) -> int:
@@ -214,6 +215,7 @@ def load_robot(spec: str = "cx4") -> RobotModel:
         pulses_per_unit=np.array(data.get("pulses_per_unit", [1.0] * n), dtype=float),
         pin_model=model,
         chain=chain,
+        max_load=data.get("max_load"),
     )
     if not (len(robot.home) == len(robot.range) == len(robot.vmax) == len(robot.amax) == n):
         raise SpelError(3005, f"robot {spec}: joint data has the wrong length for {n} joints")
