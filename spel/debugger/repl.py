@@ -80,17 +80,23 @@ class Debugger(Tracer, cmd.Cmd):
     def run(self, function: str = "main") -> int:
         """Run the program under the debugger, stopped before its first statement; after it ends, keep
         the prompt (post mortem) until quit. Returns 0, or 1 if the (last) run ended with an error."""
-        self._install_sigint()
-        while True:
-            status = self._run_once(function)
-            if self.quitting or not self._restart_requested:
-                return status
-            self._restart_requested = False
-            try:
-                self.reset(self.restart())
-            except SpelError as e:
-                self.message(e.format())
-                return 1
+        previous = self._install_sigint()
+        try:
+            while True:
+                status = self._run_once(function)
+                if self.quitting or not self._restart_requested:
+                    return status
+                self._restart_requested = False
+                try:
+                    self.reset(self.restart())
+                except SpelError as e:
+                    self.message(e.format())
+                    return 1
+        finally:
+            if previous is not None:
+                import signal
+
+                signal.signal(signal.SIGINT, previous)
 
     def reset(self, interp):
         super().reset(interp)
@@ -229,20 +235,20 @@ class Debugger(Tracer, cmd.Cmd):
             pass
 
     def _install_sigint(self):
-        """On a terminal, Ctrl-C stops the running program at its next statement."""
+        """On a terminal, Ctrl-C stops the running program at its next statement; returns the old handler."""
         if not self.tty:
-            return
+            return None
         import signal
         import threading
 
         if threading.current_thread() is not threading.main_thread():
-            return
+            return None
 
         def handler(signum, frame):
             self.message("\nProgram interrupted.")
             self.set_step()
 
-        signal.signal(signal.SIGINT, handler)
+        return signal.signal(signal.SIGINT, handler)
 
     # ---- where we are -----------------------------------------------------------------------------------
     @property
