@@ -530,6 +530,7 @@ class Controller:
             self._fkind = None
         run.ticks = self.tick - run.start_tick + len(tail)
         run.handover = run.ticks
+        run.error = None  # a refusal further along the path is never reached
         rec = self.motions[run.index - 1]
         rec.ticks = run.ticks
         rec.duration = run.ticks * self.dt

@@ -218,3 +218,15 @@ def test_bare_till_defaults_to_sw0_on():
         out = io.StringIO()
         Interpreter(Program.build([parse_text(src, "t.prg")]), ctl, out=out).run()
         assert out.getvalue().strip() == expected
+
+
+def test_till_before_a_refusal_on_the_path_avoids_it():
+    # the line crosses the wrist singularity at x = 0 (4011); Till stops the motion well before it
+    src = ("Function main\n Motor On\n Power High\n SpeedS 100\n AccelS 1000\n"
+           " Go XY(-50, 412.5, 610, 0, -90, -90)\n Xqt 2, setter\n"
+           " Move XY(50, 412.5, 610, 0, -90, -90) Till MemSw(1) = On\n Print TillOn, \" \", CX(Here)\nFend\n"
+           "Function setter\n Wait 0.2\n MemOn 1\nFend\n")
+    out, _, _ = run_source(src)
+    flag, x = out.split()
+    # 0.1 s ramp (5 mm) + 0.1 s at 100 mm/s (10 mm) + stop 100^2 / 2000 (5 mm): x = -50 + 20
+    assert flag == "True" and float(x) == pytest.approx(-30.0, abs=0.11)
