@@ -212,3 +212,10 @@ def test_onerr_0_removes_the_handler():
 def test_input_from_stdin_splits_at_commas():
     assert lines('Integer a, b\nString s$\nInput a, b\nInput s$\nPrint a + b, " ", s$', inp="2, 3\nhello\n") == \
         ["5 hello"]
+
+
+def test_declared_dll_function_is_3006_naming_it():
+    with pytest.raises(SpelError) as ei:
+        run_source('Declare AddInts, "math.dll", "Add", (a As Long, b As Long) As Long\n'
+                   "Function main\n  Long r\n  r = AddInts(1, 2)\nFend\n")
+    assert ei.value.number == 3006 and "AddInts" in ei.value.message and "math.dll" in ei.value.message

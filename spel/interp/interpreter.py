@@ -152,6 +152,8 @@ class Interpreter:
     # ---- program data --------------------------------------------------------------------------------------
     def _init_data(self):
         self.globals.clear()
+        self.declared = {d.name.lower(): d for m in self.program.modules for d in m.decls
+                         if isinstance(d, A.Declare)}
         for m in self.program.modules:
             mv = self.module_vars.setdefault(m.file, {})
             for d in m.decls:
@@ -286,6 +288,7 @@ class Interpreter:
         if fn is not None:
             self.call_function(fn, stmt.args, frame, stmt.span)
             return
+        self._not_declared_dll(stmt.name)
         raise SpelRuntimeError(3006, f"{stmt.name} is not a known command or function (not emulated)")
 
     def exec_callstmt(self, stmt: A.CallStmt, frame):
@@ -676,6 +679,7 @@ class Interpreter:
         fn = self.program.functions.get(key)
         if fn is not None:
             return self.call_function(fn, [], frame, e.span)
+        self._not_declared_dll(e.name)
         raise SpelRuntimeError(3004, f"{e.name} is not declared (variable, point label or function)")
 
     def eval_call(self, e: A.Call, frame):
@@ -695,7 +699,13 @@ class Interpreter:
             return PointEdit(rel=((key, float(V.number(self.eval(e.args[0], frame)))),))
         if var is not None:
             raise SpelRuntimeError(2241, f"{e.name} is not an array")
+        self._not_declared_dll(e.name)
         raise SpelRuntimeError(3002, f"{e.name} is not a function or array")
+
+    def _not_declared_dll(self, name: str):
+        d = self.declared.get(name.lower())
+        if d is not None:
+            raise SpelRuntimeError(3006, f"{d.name} is a DLL function (Declare ..., \"{d.dll}\"): not emulated")
 
     def eval_point_list(self, e: A.PointList, frame) -> Point:
         """``P1 = 300, 200, -50, 100 /L``: a point from bare coordinates (4 or 6), flags and local."""
