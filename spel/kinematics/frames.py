@@ -124,6 +124,8 @@ def rot_from_axis_angle(axis, angle_rad):
     """Rodrigues: rotations (..., 3, 3) about unit ``axis`` (3,) or (..., 3) by ``angle_rad`` (...)."""
     angle = np.asarray(angle_rad, dtype=np.float64)
     axis = np.asarray(axis, dtype=np.float64)
+    if axis.ndim == 1 and np.count_nonzero(axis) == 1 and abs(axis.sum()) == 1.0:
+        return rot_about_principal(int(np.flatnonzero(axis)[0]), float(axis.sum()), angle)
     if axis.ndim == 1:  # one axis for every angle: build K and K^2 once
         K = skew(axis)
         K2 = K @ K
@@ -133,6 +135,21 @@ def rot_from_axis_angle(axis, angle_rad):
     s = np.sin(angle)[..., None, None]
     c = np.cos(angle)[..., None, None]
     return np.eye(3) + s * K + (1.0 - c) * K2
+
+
+def rot_about_principal(k: int, sign: float, angle_rad):
+    """Rotations (..., 3, 3) about ``sign * e_k`` (k = 0, 1, 2 for X, Y, Z) by ``angle_rad`` (...): the entries
+    written directly (Rodrigues with K^2 gives the same matrices up to the last bit)."""
+    angle = np.asarray(angle_rad, dtype=np.float64)
+    c, s = np.cos(angle), np.sin(angle) * sign
+    a, b = (k + 1) % 3, (k + 2) % 3
+    R = np.zeros(angle.shape + (3, 3))
+    R[..., k, k] = 1.0
+    R[..., a, a] = c
+    R[..., b, b] = c
+    R[..., a, b] = -s
+    R[..., b, a] = s
+    return R
 
 
 def rotvec_from_rot(R):

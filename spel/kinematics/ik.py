@@ -68,9 +68,11 @@ def nearest_turn(angle, ref, lo, hi):
 
 
 def unwrap_path(values, start):
-    """Make a path of angles (N,) continuous from ``start``: each value moved by 360-turns next to the last."""
-    seq = np.concatenate([[start], values])
-    return np.unwrap(seq, period=360.0)[1:]
+    """Make a path of angles (N,) or (N, m) continuous from ``start`` (a scalar or (m,)): each value moved by
+    360-turns next to the one before it (column by column)."""
+    values = np.asarray(values, dtype=np.float64)
+    seq = np.concatenate([np.reshape(start, (1,) + values.shape[1:]), values])
+    return np.unwrap(seq, period=360.0, axis=0)[1:]
 
 
 def j4flag_of(q4):
@@ -84,13 +86,23 @@ def j6flag_of(q6):
     return np.where(q6 > 0, np.ceil(q6 / 180.0) - 1, np.floor(-q6 / 180.0)).astype(int)
 
 
+#: Turns tried by :func:`turn_with_flag`, in order of preference.
+FLAG_TURNS = np.array([0, 1, -1, 2, -2, 3, -3, 4, -4], dtype=np.float64)
+
+
 def turn_with_flag(angle, flag, flag_of, lo, hi):
-    """The value ``angle + k*360`` (deg) whose flag (``flag_of``) is ``flag``, inside [lo, hi] if one is; NaN if
-    no turn has that flag."""
-    base = (float(angle) + 180.0) % 360.0 - 180.0
-    cands = [base + 360.0 * k for k in (0, 1, -1, 2, -2, 3, -3, 4, -4) if int(flag_of(base + 360.0 * k)) == flag]
-    inside = [c for c in cands if lo - 1e-9 <= c <= hi + 1e-9]
-    return (inside or cands or [np.nan])[0]
+    """The values ``angle + k*360`` (deg; a scalar or (N,)) whose flag (``flag_of``) is ``flag``: the first of
+    the turns k = 0, 1, -1, 2, -2... of the angle wrapped to [-180, 180) that lies inside [lo, hi], else the first
+    with that flag at all; NaN where no turn has that flag."""
+    angle = np.asarray(angle, dtype=np.float64)
+    base = (angle + 180.0) % 360.0 - 180.0
+    cands = base[..., None] + 360.0 * FLAG_TURNS  # (..., 9)
+    with np.errstate(invalid="ignore"):
+        has = flag_of(cands) == flag
+    inside = has & (cands >= lo - 1e-9) & (cands <= hi + 1e-9)
+    first_in = np.take_along_axis(cands, np.argmax(inside, axis=-1)[..., None], axis=-1)[..., 0]
+    first_has = np.take_along_axis(cands, np.argmax(has, axis=-1)[..., None], axis=-1)[..., 0]
+    return np.where(inside.any(axis=-1), first_in, np.where(has.any(axis=-1), first_has, np.nan))
 
 
 class Solver:
@@ -107,17 +119,35 @@ class Solver:
     def config_of(self, q) -> Config:  # pragma: no cover - overridden
         return Config()
 
-    def _turns(self, q, q_ref, path: bool, config: Config | None):
-        """Put every revolute joint on the turn nearest its reference, inside its range."""
+    def _turns(self, q, q_ref, path: bool, config: Config | None, joints=None):
+        """Put every revolute joint (or those in ``joints``) on the turn nearest its reference, inside its range
+        (on a path: next to the sample before it), all columns in one call."""
         r = self.robot
-        for j in range(r.n):
-            if r.prismatic[j]:
-                continue
-            if path:
-                q[:, j] = unwrap_path(q[:, j], q_ref[j])
-            else:
-                q[:, j] = nearest_turn(q[:, j], q_ref[j], r.range[j, 0], r.range[j, 1])
+        rev = self._revolute if joints is None else np.asarray(joints)
+        if path:
+            q[:, rev] = unwrap_path(q[:, rev], q_ref[rev])
+        else:
+            q[:, rev] = nearest_turn(q[:, rev], q_ref[rev], r.range[rev, 0], r.range[rev, 1])
         return q
+
+    @property
+    def _revolute(self) -> np.ndarray:
+        rev = self.__dict__.get("_rev")
+        if rev is None:
+            rev = self.__dict__["_rev"] = np.flatnonzero(~np.asarray(self.robot.prismatic))
+        return rev
+
+    def config_of_cached(self, q) -> Config:
+        """``config_of(q)``, remembered for the last few joint vectors (every motion asks it of its start)."""
+        q = np.asarray(q, dtype=np.float64)
+        key = q.tobytes()
+        cache = self.__dict__.setdefault("_cfg_cache", {})
+        cfg = cache.get(key)
+        if cfg is None:
+            if len(cache) >= 64:
+                cache.clear()
+            cfg = cache[key] = self.config_of(q)
+        return cfg
 
 
 class SphericalWristSolver(Solver):
@@ -153,6 +183,7 @@ class SphericalWristSolver(Solver):
         x = axes[4]
         self.B = np.stack([x, y, np.cross(x, y)], axis=1)
         self.sigma6 = float(np.sign(np.dot(axes[5], axes[3])))
+        self._R0tB = self.R0.T @ self.B
 
     def config_of(self, q) -> Config:
         q = np.asarray(q, dtype=np.float64)
@@ -208,8 +239,9 @@ class SphericalWristSolver(Solver):
         """J4-J6 (rad) for target rotations (N, 3, 3) given J1-J3 (rad) on one wrist branch."""
         w = self.w
         Rw = rot_from_axis_angle(w[0], q123[:, 0]) @ rot_from_axis_angle(w[1], q123[:, 1]) @ rot_from_axis_angle(w[2], q123[:, 2])
-        M = np.swapaxes(Rw, -1, -2) @ R_target @ self.R0.T
-        Mp = self.B.T @ M @ self.B  # = Ry(q4) Rx(q5) Ry(sigma q6)
+        M = np.swapaxes(Rw, -1, -2) @ R_target
+        n = len(M)  # B^T M R0^T B for every sample as (3n, 3) @ (3, 3) products and one stacked left product
+        Mp = self.B.T @ (M.reshape(3 * n, 3) @ self._R0tB).reshape(n, 3, 3)  # = Ry(q4) Rx(q5) Ry(sigma q6)
         cb = np.clip(Mp[:, 1, 1], -1.0, 1.0)
         sb = np.sqrt(1.0 - cb * cb)
         sgn = 1.0 if wrist == "NF" else -1.0
@@ -226,7 +258,7 @@ class SphericalWristSolver(Solver):
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
         q_ref = np.asarray(q_ref, dtype=np.float64)
-        cfg = (config or Config()).merged(self.config_of(q_ref))
+        cfg = (config or Config()).merged(self.config_of_cached(q_ref))
         W = T[:, :3, 3] - np.einsum("nij,j->ni", T[:, :3, :3], self.v_flange)
         q123 = self._arm(W, cfg.hand, cfg.elbow, np.radians(q_ref[0]) * self.s1)
         q456 = self._wrist(T[:, :3, :3], np.nan_to_num(q123), cfg.wrist, np.radians(q_ref[3]))
@@ -234,14 +266,12 @@ class SphericalWristSolver(Solver):
         if not path and config is not None and (config.j4f is not None or config.j6f is not None):
             rng = self.robot.range
             if config.j4f is not None:
-                q[:, 3] = [turn_with_flag(v, config.j4f, j4flag_of, *rng[3]) for v in q[:, 3]]
+                q[:, 3] = turn_with_flag(q[:, 3], config.j4f, j4flag_of, *rng[3])
             if config.j6f is not None:
-                q[:, 5] = [turn_with_flag(v, config.j6f, j6flag_of, *rng[5]) for v in q[:, 5]]
-            for j in (0, 1, 2, 4):
-                q[:, j] = nearest_turn(q[:, j], q_ref[j], rng[j, 0], rng[j, 1])
-            fixed = [j for j, f in ((3, config.j4f), (5, config.j6f)) if f is not None]
-            for j in sorted({3, 5} - set(fixed)):
-                q[:, j] = nearest_turn(q[:, j], q_ref[j], rng[j, 0], rng[j, 1])
+                q[:, 5] = turn_with_flag(q[:, 5], config.j6f, j6flag_of, *rng[5])
+            free = [j for j, f in ((0, None), (1, None), (2, None), (3, config.j4f), (4, None), (5, config.j6f))
+                    if f is None]
+            q = self._turns(q, q_ref, False, config, joints=free)
         else:
             q = self._turns(q, q_ref, path, config)
         ok = ~np.isnan(q).any(axis=1)
@@ -270,7 +300,7 @@ class ScaraSolver(Solver):
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
         q_ref = np.asarray(q_ref, dtype=np.float64)
-        cfg = (config or Config()).merged(self.config_of(q_ref))
+        cfg = (config or Config()).merged(self.config_of_cached(q_ref))
         x, y = T[:, 0, 3] - self.c1[0], T[:, 1, 3] - self.c1[1]
         c2 = (x * x + y * y - self.a1 ** 2 - self.a2 ** 2) / (2 * self.a1 * self.a2)
         reach = np.abs(c2) <= 1.0 + 1e-12

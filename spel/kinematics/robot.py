@@ -11,6 +11,7 @@ paths); the tests hold them equal.
 from __future__ import annotations
 
 import importlib.metadata
+import threading
 import tomllib
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -64,36 +65,91 @@ class RobotModel:
 
     # -- forward kinematics ------------------------------------------------------------------------------
     def fk(self, q) -> np.ndarray:
-        """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units (vectorised numpy)."""
+        """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units.
+
+        One joint vector goes through Pinocchio (a microsecond in C++); a stack of them through a vectorised
+        numpy product of the same placements (:meth:`fk_batch`). Both agree to ~1e-12 mm (tests)."""
+        q = np.asarray(q, dtype=np.float64)
+        if q.ndim == 1:
+            return self.fk_pinocchio(q)
+        return self.fk_batch(q)
+
+    def fk_batch(self, q) -> np.ndarray:
+        """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units (vectorised numpy).
+
+        The rotation R and translation p (m) of the running product are kept apart (cheaper than 4x4 products);
+        a joint about a principal axis (every joint of the shipped robots) turns two columns of R in place
+        instead of multiplying by a Rodrigues matrix."""
         q = np.asarray(q, dtype=np.float64)
         q_si = units.joints_to_si(q, self.prismatic)
         shape = q.shape[:-1]
-        # rotation R and translation p (m) of the running product, kept apart: cheaper than 4x4 products
-        R = np.broadcast_to(np.eye(3), shape + (3, 3))
-        p = np.zeros(shape + (3,))
-        for i, M in enumerate(self.chain.placements):
-            p = p + R @ M[:3, 3]
-            R = R @ M[:3, :3]
+        m = int(np.prod(shape))
+        R = np.empty((m, 3, 3))
+        R[...] = np.eye(3)
+        p = np.zeros((m, 3))
+        q_si = q_si.reshape(m, self.n)
+        for i, (Mr, Mt, ident) in enumerate(self._placements):  # R @ M of every sample: one (3m, 3) @ (3, 3)
+            p += (R.reshape(3 * m, 3) @ Mt).reshape(m, 3)
+            if not ident:
+                R = (R.reshape(3 * m, 3) @ Mr).reshape(m, 3, 3)
             if self.prismatic[i]:
-                p = p + (R @ self.chain.axes[i]) * q_si[..., i, None]
-            else:
-                R = R @ rot_from_axis_angle(self.chain.axes[i], q_si[..., i])
+                p += (R.reshape(3 * m, 3) @ self.chain.axes[i]).reshape(m, 3) * q_si[:, i, None]
+                continue
+            axis = self._principal[i]
+            if axis is None:
+                R = R @ rot_from_axis_angle(self.chain.axes[i], q_si[:, i])
+                continue
+            k, sign = axis
+            a, b = (k + 1) % 3, (k + 2) % 3
+            c = np.cos(q_si[:, i])[:, None]
+            s = np.sin(q_si[:, i])[:, None] * sign
+            ca, cb = R[:, :, a].copy(), R[:, :, b].copy()
+            R[:, :, a] = c * ca + s * cb
+            R[:, :, b] = c * cb - s * ca
         tip = self.chain.tip
-        T = np.zeros(shape + (4, 4))
-        T[..., :3, :3] = R @ tip[:3, :3]
-        T[..., :3, 3] = p + R @ tip[:3, 3]
-        T[..., 3, 3] = 1.0
-        return units.pose_from_si(T)
+        T = np.zeros((m, 4, 4))
+        T[:, :3, :3] = (R.reshape(3 * m, 3) @ tip[:3, :3]).reshape(m, 3, 3)
+        T[:, :3, 3] = (p + (R.reshape(3 * m, 3) @ tip[:3, 3]).reshape(m, 3)) * units.MM_PER_M
+        T[:, 3, 3] = 1.0
+        return T.reshape(shape + (4, 4))
+
+    @cached_property
+    def _placements(self):
+        """Per joint: placement rotation, translation (m), and whether the rotation is the identity."""
+        return [(M[:3, :3].copy(), M[:3, 3].copy(), bool(np.array_equal(M[:3, :3], np.eye(3))))
+                for M in self.chain.placements]
+
+    @cached_property
+    def _principal(self):
+        """Per joint: (k, sign) when its axis is +-e_k exactly, else None."""
+        out = []
+        for a in self.chain.axes:
+            k = int(np.argmax(np.abs(a)))
+            e = np.zeros(3)
+            e[k] = np.sign(a[k])
+            out.append((k, float(e[k])) if np.array_equal(a, e) else None)
+        return out
 
     def fk_pinocchio(self, q) -> np.ndarray:
         """Tool 0 pose (4, 4) in mm for one joint vector in SPEL units, computed by Pinocchio."""
         import pinocchio as pin
 
-        data = self.pin_model.createData()
+        data, fid = self._pin_data()
         q_si = units.joints_to_si(q, self.prismatic)
-        pin.framesForwardKinematics(self.pin_model, data, q_si)
-        fid = self.pin_model.getFrameId(self.tip_frame)
-        return units.pose_from_si(data.oMf[fid].homogeneous)
+        pin.forwardKinematics(self.pin_model, data, q_si)
+        return units.pose_from_si(pin.updateFramePlacement(self.pin_model, data, fid).homogeneous)
+
+    def _pin_data(self):
+        """(Pinocchio data, tip frame id), one data per thread (a data is scratch space for one computation)."""
+        local = self._pin_local
+        if not hasattr(local, "data"):
+            local.data = self.pin_model.createData()
+            local.fid = self.pin_model.getFrameId(self.tip_frame)
+        return local.data, local.fid
+
+    @cached_property
+    def _pin_local(self):
+        return threading.local()
 
     # -- limits ------------------------------------------------------------------------------------------
     def out_of_range(self, q, tol: float = 1e-7) -> np.ndarray:
