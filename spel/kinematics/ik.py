@@ -124,6 +124,8 @@ class Solver:
         (on a path: next to the sample before it), all columns in one call."""
         r = self.robot
         rev = self._revolute if joints is None else np.asarray(joints)
+        if len(rev) == r.n:
+            rev = slice(None)  # every joint: whole columns, no fancy-index copies
         if path:
             q[:, rev] = unwrap_path(q[:, rev], q_ref[rev])
         else:
@@ -184,6 +186,10 @@ class SphericalWristSolver(Solver):
         self.B = np.stack([x, y, np.cross(x, y)], axis=1)
         self.sigma6 = float(np.sign(np.dot(axes[5], axes[3])))
         self._R0tB = self.R0.T @ self.B
+        exact = [next((float(sg) for sg in (1.0, -1.0) if np.array_equal(axes[i], sg * e)), None)
+                 for i, e in ((0, np.array([0.0, 0, 1])), (1, np.array([1.0, 0, 0])), (2, np.array([1.0, 0, 0])))]
+        #: (sign of J1 about Z, (signs of J2, J3 about X)) when the axes are exactly principal, else None
+        self._principal_arm = None if None in exact else (exact[0], (exact[1], exact[2]))
 
     def config_of(self, q) -> Config:
         q = np.asarray(q, dtype=np.float64)
@@ -218,14 +224,19 @@ class SphericalWristSolver(Solver):
         acos = np.arccos(np.clip(cosarg, -1.0, 1.0))
         base = np.arctan2(Bc, A)
         out = []
+        d0, d1 = d[:, 0], d[:, 1]
+        ang_d = np.arctan2(d1, d0)
+        side = np.where(d0 >= 0, 1.0, -1.0)
         for th3 in (base + acos, base - acos):
-            u1 = a[0] + b[0] * np.cos(th3) - b[1] * np.sin(th3)
-            u2 = a[1] + b[0] * np.sin(th3) + b[1] * np.cos(th3)
-            th2 = np.arctan2(d[:, 1], d[:, 0]) - np.arctan2(u2, u1)
-            e1 = a[0] * np.cos(th2) - a[1] * np.sin(th2)
-            e2 = a[0] * np.sin(th2) + a[1] * np.cos(th2)
-            cross = d[:, 0] * e2 - d[:, 1] * e1
-            above = cross * np.where(d[:, 0] >= 0, 1.0, -1.0) >= 0
+            c3, s3 = np.cos(th3), np.sin(th3)
+            u1 = a[0] + b[0] * c3 - b[1] * s3
+            u2 = a[1] + b[0] * s3 + b[1] * c3
+            th2 = ang_d - np.arctan2(u2, u1)
+            c2, s2 = np.cos(th2), np.sin(th2)
+            e1 = a[0] * c2 - a[1] * s2
+            e2 = a[0] * s2 + a[1] * c2
+            cross = d0 * e2 - d1 * e1
+            above = cross * side >= 0
             out.append((th2, th3, above))
         # pick, per sample, the solution whose elbow flag matches
         want_above = elbow == "A"
@@ -238,19 +249,31 @@ class SphericalWristSolver(Solver):
     def _wrist(self, R_target, q123, wrist, q4_ref):
         """J4-J6 (rad) for target rotations (N, 3, 3) given J1-J3 (rad) on one wrist branch."""
         w = self.w
-        Rw = rot_from_axis_angle(w[0], q123[:, 0]) @ rot_from_axis_angle(w[1], q123[:, 1]) @ rot_from_axis_angle(w[2], q123[:, 2])
-        M = np.swapaxes(Rw, -1, -2) @ R_target
-        n = len(M)  # B^T M R0^T B for every sample as (3n, 3) @ (3, 3) products and one stacked left product
-        Mp = self.B.T @ (M.reshape(3 * n, 3) @ self._R0tB).reshape(n, 3, 3)  # = Ry(q4) Rx(q5) Ry(sigma q6)
-        cb = np.clip(Mp[:, 1, 1], -1.0, 1.0)
+        n = len(R_target)
+        if self._principal_arm is not None:
+            # J1 about +-Z, J2 and J3 about +-X exactly: Rw^T R = Rx(-(q2' + q3')) Rz(-q1') R done on rows
+            s1, s23 = self._principal_arm
+            a1, a23 = s1 * q123[:, 0], s23[0] * q123[:, 1] + s23[1] * q123[:, 2]
+            c, s = np.cos(a1)[:, None], np.sin(a1)[:, None]
+            r0, r1, r2 = R_target[:, 0, :], R_target[:, 1, :], R_target[:, 2, :]
+            x0, x1 = c * r0 + s * r1, c * r1 - s * r0
+            c, s = np.cos(a23)[:, None], np.sin(a23)[:, None]
+            rows = np.stack([x0, c * x1 + s * r2, c * r2 - s * x1])  # (3, n, 3): rows of M = Rw^T R
+        else:
+            Rw = rot_from_axis_angle(w[0], q123[:, 0]) @ rot_from_axis_angle(w[1], q123[:, 1]) @ rot_from_axis_angle(w[2], q123[:, 2])
+            rows = np.moveaxis(np.swapaxes(Rw, -1, -2) @ R_target, 1, 0)
+        # Mp = B^T M R0^T B for every sample: one (3n, 3) @ (3, 3) and one (3, 3) @ (3, 3n) product
+        Z = (self.B.T @ (rows.reshape(3 * n, 3) @ self._R0tB).reshape(3, 3 * n)).reshape(3, n, 3)
+        Mp = {(i, j): Z[i, :, j] for i in range(3) for j in range(3)}  # = Ry(q4) Rx(q5) Ry(sigma q6)
+        cb = np.clip(Mp[1, 1], -1.0, 1.0)
         sb = np.sqrt(1.0 - cb * cb)
         sgn = 1.0 if wrist == "NF" else -1.0
         b = np.arctan2(sgn * sb, cb)
         singular = sb < WRIST_EPS
-        a = np.arctan2(sgn * Mp[:, 0, 1], sgn * Mp[:, 2, 1])
-        c = np.arctan2(sgn * Mp[:, 1, 0], -sgn * Mp[:, 1, 2])
+        a = np.arctan2(sgn * Mp[0, 1], sgn * Mp[2, 1])
+        c = np.arctan2(sgn * Mp[1, 0], -sgn * Mp[1, 2])
         # at the singularity only a + c is known: keep J4 where it was
-        a_plus_c = np.arctan2(Mp[:, 0, 2], Mp[:, 0, 0])
+        a_plus_c = np.arctan2(Mp[0, 2], Mp[0, 0])
         a = np.where(singular, q4_ref, a)
         c = np.where(singular, a_plus_c - q4_ref, c)
         return np.stack([a, b, self.sigma6 * c], axis=1)
