@@ -181,4 +181,11 @@ def slerp(R0, R1, s):
     angle = np.linalg.norm(rv)
     if angle < 1e-15:
         return np.broadcast_to(np.asarray(R0, dtype=np.float64), s.shape + (3, 3)).copy()
-    return np.asarray(R0) @ rot_from_axis_angle(rv / angle, s * angle)
+    # R0 (I + sin K + (1 - cos) K^2) = R0 + sin (R0 K) + (1 - cos) (R0 K^2): two 3x3 products, then per sample
+    # only scaled sums (no stack of matrix products)
+    R0 = np.asarray(R0, dtype=np.float64)
+    K = skew(rv / angle)
+    R0K = R0 @ K
+    R0K2 = R0K @ K
+    th = s * angle
+    return R0 + np.sin(th)[..., None, None] * R0K + (1.0 - np.cos(th))[..., None, None] * R0K2

@@ -96,13 +96,21 @@ class MotionRequest:
 
     def flange_from_tcp(self, T):
         """Tool 0 poses (robot frame) for TCP poses in base coordinates."""
-        F = np.asarray(T) @ inv_pose(self.tool)
+        F = right_mul(np.asarray(T, dtype=np.float64), inv_pose(self.tool))
         return F if self.base is None else self.base @ F
 
     def tcp_from_joints(self, q):
         """TCP poses in base coordinates for joints."""
-        T = self.robot.fk(q) @ self.tool
+        T = right_mul(self.robot.fk(q), self.tool)
         return T if self.base is None else inv_pose(self.base) @ T
+
+
+def right_mul(T, M):
+    """``T @ M`` for poses T (..., 4, 4) and one matrix M (4, 4): one (4n, 4) @ (4, 4) product instead of n
+    small ones (the same products; sums may round differently in the last bit)."""
+    if T.ndim == 2:
+        return T @ M
+    return (T.reshape(-1, 4) @ M).reshape(T.shape)
 
 
 @dataclass
@@ -158,7 +166,7 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     if n == 0:
         return 0, None
     bad_nan = np.isnan(q).any(axis=1)
-    bad_rng = robot.out_of_range(np.nan_to_num(q, nan=0.0)).any(axis=1) & ~bad_nan
+    bad_rng = robot.out_of_range(q).any(axis=1) & ~bad_nan  # NaN compares False: no nan_to_num needed
     prev = np.vstack([q_start[None, :], q[:-1]])
     step = np.abs(q - prev)
     bad_flip = np.zeros(n, bool)
