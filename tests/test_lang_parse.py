@@ -61,7 +61,7 @@ def _walk(stmts):
             yield from _walk(s.default or [])
 
 
-# ---- the fast lexer gives exactly what Lark's contextual lexer gives -----------------------------------------
+# ---- the fast lexer and LALR loop give exactly what Lark's contextual lexer and parser give -----------------------------------------
 @pytest.fixture(scope="module")
 def lark_reference():
     transformer = ToAst()
@@ -81,7 +81,7 @@ def _bench_program():
 
 @pytest.mark.parametrize("name", [p.name for p in CORPUS_FILES] + ["bench"])
 def test_fast_lexer_builds_the_same_ast_as_larks_lexer(name, lark_reference):
-    from spel.syntax.parser import _LOCK, _TRANSFORMER, _parser
+    from spel.syntax.parser import _LOCK, _TRANSFORMER, _parse
 
     if name == "bench":
         pre = Preprocessor().run_text(_bench_program(), "bench.prg")
@@ -92,7 +92,7 @@ def test_fast_lexer_builds_the_same_ast_as_larks_lexer(name, lark_reference):
     reference = parser.parse(pre.text)
     with _LOCK:
         _TRANSFORMER.file, _TRANSFORMER.origins = "f", pre.origins
-        fast = _parser().parse(pre.text)
+        fast = _parse(pre.text)
     assert fast == reference
     assert len(fast) >= 5
 

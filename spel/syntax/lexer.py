@@ -181,3 +181,89 @@ def install(lark_parser) -> None:
     frontend = lark_parser.parser
     ctx = frontend.lexer
     frontend.lexer = FastLexer(ctx, frontend.parser._parse_table, lark_parser.terminals)
+
+
+class FastLALR:
+    """Lark's LALR(1) loop over Lark's own parse table and callbacks, fused with :class:`FastLexer`.
+
+    The table is copied once with each reduce action replaced by ``(size, callback, goto name)``, so a
+    reduction hashes no Rule object; shifts append the token (the grammar has no terminal callbacks). The
+    result and the errors (UnexpectedToken, UnexpectedCharacters) are Lark's.
+    """
+
+    def __init__(self, lark_parser):
+        from lark.lexer import LexerState
+        from lark.parsers.lalr_analysis import Shift
+        from lark.parsers.lalr_parser_state import ParseConf, ParserState
+
+        frontend = lark_parser.parser
+        self.lexer = frontend.lexer
+        assert isinstance(self.lexer, FastLexer), "install() the FastLexer first"
+        inner = frontend.parser.parser  # lark.parsers.lalr_parser._Parser
+        table, callbacks = inner.parse_table, inner.callbacks
+        assert not any(isinstance(k, str) for k in callbacks), "terminal callbacks are not supported"
+        self.table, self.callbacks = table, callbacks
+        self.start_state = table.start_states["start"]
+        self.end_state = table.end_states["start"]
+        self.states = {}
+        for state, row in table.states.items():
+            new = {}
+            for term, (action, arg) in row.items():
+                if action is Shift:
+                    new[term] = (True, arg)
+                else:
+                    new[term] = (False, (len(arg.expansion), callbacks[arg], str(arg.origin.name)))
+            self.states[state] = new
+        self._LexerState, self._ParseConf, self._ParserState = LexerState, ParseConf, ParserState
+
+    def parse(self, text: str):
+        from lark.utils import TextSlice
+
+        conf = self._ParseConf(self.table, self.callbacks, "start")
+        pstate = self._ParserState(conf, None)
+        lstate = self._LexerState(TextSlice.cast_from(text))
+        state_stack, value_stack = pstate.state_stack, pstate.value_stack
+        states, end_state = self.states, self.end_state
+        token = None
+        for token in self.lexer.lex(lstate, pstate):
+            ttype = token.type
+            while True:
+                row = states[state_stack[-1]]
+                entry = row.get(ttype)
+                if entry is None:
+                    raise UnexpectedToken(token, {s for s in row if s.isupper()}, state=pstate)
+                shift, arg = entry
+                if shift:
+                    state_stack.append(arg)
+                    value_stack.append(token)
+                    break
+                size, callback, origin = arg
+                if size:
+                    s = value_stack[-size:]
+                    del state_stack[-size:]
+                    del value_stack[-size:]
+                else:
+                    s = []
+                value_stack.append(callback(s))
+                state_stack.append(states[state_stack[-1]][origin][1])
+        end = Token.new_borrow_pos("$END", "", token) if token is not None else Token("$END", "", 0, 1, 1)
+        while True:
+            row = states[state_stack[-1]]
+            entry = row.get("$END")
+            if entry is None:
+                raise UnexpectedToken(end, {s for s in row if s.isupper()}, state=pstate)
+            shift, arg = entry
+            if shift:  # pragma: no cover - $END is never shifted in an LALR table
+                raise UnexpectedToken(end, set(), state=pstate)
+            size, callback, origin = arg
+            if size:
+                s = value_stack[-size:]
+                del state_stack[-size:]
+                del value_stack[-size:]
+            else:
+                s = []
+            value = callback(s)
+            state_stack.append(states[state_stack[-1]][origin][1])
+            value_stack.append(value)
+            if state_stack[-1] == end_state:
+                return value_stack[-1]

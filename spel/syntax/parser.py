@@ -5,6 +5,7 @@ and a caret excerpt.
 """
 from __future__ import annotations
 
+import gc
 import threading
 from pathlib import Path
 
@@ -14,12 +15,13 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from ..errors import Span, SpelError, SpelSyntaxError
 from . import ast as A
 from .blocks import fold_module
-from .lexer import install as install_fast_lexer
+from .lexer import FastLALR, install as install_fast_lexer
 from .preprocess import Preprocessed, Preprocessor
 from .to_ast import ToAst
 
 _LOCK = threading.Lock()
 _PARSER: Lark | None = None
+_FAST: FastLALR | None = None
 _TRANSFORMER = ToAst()
 
 #: Friendly names for terminals in "expected ..." messages.
@@ -40,9 +42,24 @@ def _parser() -> Lark:
     global _PARSER
     if _PARSER is None:
         _PARSER = Lark(grammar_text(), parser="lalr", lexer="contextual", maybe_placeholders=True,
-                       transformer=_TRANSFORMER, cache=False)
+                       transformer=_TRANSFORMER, cache=True)
         install_fast_lexer(_PARSER)
     return _PARSER
+
+
+def _parse(text: str) -> list:
+    """The statements of preprocessed ``text`` (the caller holds _LOCK). The cyclic garbage collector is paused
+    meanwhile: parsing allocates many small objects and no cycles (about 10% faster)."""
+    global _FAST
+    if _FAST is None:
+        _FAST = FastLALR(_parser())
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _FAST.parse(text)
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _context(lines: list[str], line: int, col: int) -> str:
@@ -82,7 +99,7 @@ def parse_preprocessed(pre: Preprocessed, file: str) -> A.Module:
         _TRANSFORMER.file = file
         _TRANSFORMER.origins = pre.origins
         try:
-            stmts = _parser().parse(pre.text)
+            stmts = _parse(pre.text)
         except UnexpectedInput as exc:
             raise _syntax_error(exc, pre, file) from None
         except VisitError as exc:  # a transformer method raised
@@ -114,7 +131,7 @@ def parse_statements(text: str, file: str = "<command>") -> list[A.Stmt]:
         _TRANSFORMER.file = file
         _TRANSFORMER.origins = pre.origins
         try:
-            stmts = _parser().parse(pre.text)
+            stmts = _parse(pre.text)
         except UnexpectedInput as exc:
             raise _syntax_error(exc, pre, file) from None
         finally:

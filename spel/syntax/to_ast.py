@@ -10,7 +10,7 @@ import re
 
 from lark import Token, Transformer
 
-from ..errors import Span
+from ..errors import Span, SpelSyntaxError
 from . import ast as A
 
 
@@ -45,26 +45,10 @@ class ToAst(Transformer):
 
     # -- program structure ----------------------------------------------------------------------------------
     def start(self, children):
-        out = []
-        for c in children:
-            out.extend(c)
-        return out
+        return [c for c in children if c is not None]
 
     def label(self, c):
         return A.Label(self._span(c), str(c[0]))
-
-    def label_line(self, c):
-        return [c[0]]
-
-    def stmt_line(self, c):
-        out = []
-        for item in c:
-            if isinstance(item, list):
-                out.extend(item)
-            elif item is not None:
-                out.append(item)
-        return out
-
 
     # -- functions and declarations ---------------------------------------------------------------------------
     def function_stmt(self, c):
@@ -360,7 +344,11 @@ class ToAst(Transformer):
         sp = self._span_of_token(c[0])
         if all(ch.isdigit() for ch in text):
             return A.Num(sp, int(text), True)
-        return A.Num(sp, float(text), False)
+        value = float(text)
+        if value == float("inf"):  # beyond the Double range (about 1.797E+308)
+            raise SpelSyntaxError(f"number {text} is out of range (a Double holds at most 1.797E+308)", sp,
+                                  number=3012)
+        return A.Num(sp, value, False)
 
     def hex_number(self, c):
         return A.Num(self._span_of_token(c[0]), int(c[0].value[2:], 16), True)
@@ -445,17 +433,23 @@ _BINARY = {"or": (1, False), "xor": (1, False), "and": (2, False),
            "^": (8, True)}
 #: prefix operator -> precedence of its operand (Not takes a comparison, - and + take a power)
 _PREFIX_OPERAND = {"not": 4, "-": 8, "+": 8}
+MAX_OPERATOR_DEPTH = 200  # prefix and right-associative operators inside one another (a project limit)
 
 
 class _Climber:
     """Builds BinOp/UnOp trees from ``[prefix..., operand, op, prefix..., operand, ...]`` (tokens and nodes)."""
 
-    __slots__ = ("items", "i", "span_of")
+    __slots__ = ("items", "i", "span_of", "depth")
 
     def __init__(self, items, span_of):
-        self.items, self.i, self.span_of = items, 0, span_of
+        self.items, self.i, self.span_of, self.depth = items, 0, span_of, 0
 
     def parse(self, min_prec: int = 0):
+        self.depth += 1  # operators nested in one another (--1, 2^2^2): bounded, never a RecursionError
+        if self.depth > MAX_OPERATOR_DEPTH:
+            item = self.items[min(self.i, len(self.items) - 1)]
+            raise SpelSyntaxError(f"operators nested deeper than {MAX_OPERATOR_DEPTH}",
+                                  self.span_of(item) if isinstance(item, Token) else item.span, number=3011)
         left = self.unary()
         items = self.items
         while self.i < len(items):
@@ -466,6 +460,7 @@ class _Climber:
             self.i += 1
             rhs = self.parse(prec if right else prec + 1)
             left = A.BinOp(left.span, op, left, rhs)
+        self.depth -= 1
         return left
 
     def unary(self):
