@@ -22,7 +22,7 @@ from .errors import MotionError, SpelRuntimeError
 from .kinematics.frames import inv_pose, pose_from_xyzuvw, xyzuvw_from_pose
 from .kinematics.ik import Config
 from .motion import BLEND_KIND, ECP_COMMANDS, PLANNERS, MotionRequest, Speeds, Target
-from .motion.base import joint_stop
+from .motion.base import joint_stop, right_mul
 from .points import Point
 from .trace import SampleContext, TraceRecorder
 
@@ -35,6 +35,7 @@ DEFAULT_ARCHES = {n: (30.0 + 10.0 * n, 30.0 + 10.0 * n) for n in range(7)}
 #: Commands whose target is relative: to the local given by the point (B*) or to the current Tool (T*).
 RELATIVE_LOCAL = {"bgo", "bmove"}
 RELATIVE_TOOL = {"tgo", "tmove"}
+_IDENTITY = np.eye(4)
 
 
 @dataclass
@@ -180,7 +181,11 @@ class Controller:
 
     def tcp_pose(self, q=None) -> np.ndarray:
         """TCP pose in base coordinates for joints ``q`` (default: the current ones)."""
-        return inv_pose(self.base) @ self.robot.fk(self.q if q is None else q) @ self.tool_pose
+        T = right_mul(self.robot.fk(self.q if q is None else q), self.tool_pose)
+        return T if self._base_is_identity() else inv_pose(self.base) @ T
+
+    def _base_is_identity(self) -> bool:
+        return self.base is _IDENTITY or np.array_equal(self.base, _IDENTITY)
 
     def config(self) -> Config:
         return self.robot.solver.config_of(self.q)
@@ -457,7 +462,7 @@ class Controller:
             tgts = [self.target_of(p) if isinstance(p, Point) else p for p in targets]
         arch_d = None if arch is None or arch == 7 else self.arches[arch]
         req = MotionRequest(command, self.robot, q_from, tgts, self.tool_pose, self.speeds(), self.dt,
-                            ecp=ecp_pose, rot=rot, cp=cp, base=None if np.array_equal(self.base, np.eye(4)) else self.base,
+                            ecp=ecp_pose, rot=rot, cp=cp, base=None if self._base_is_identity() else self.base,
                             limz=self.limz if limz is None else float(limz), arch=arch_d,
                             keep_config=command in RELATIVE_LOCAL | RELATIVE_TOOL, **extra)
         traj = planner(req)

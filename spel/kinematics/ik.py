@@ -343,11 +343,20 @@ class ScaraSolver(Solver):
 
 
 class NumericSolver(Solver):
-    """Damped least squares on Pinocchio's frame Jacobian, warm-started from the reference (any URDF)."""
+    """Damped least squares on Pinocchio's frame Jacobian (any URDF), warm-started along a path.
+
+    Per iteration one kinematic pass (``computeJointJacobians``) gives both the tip pose and its Jacobian. On a
+    path each sample starts from the linear extrapolation of the two samples before it (a motion sampled at 1 ms
+    is smooth), which usually leaves a single Newton step; a target starts from the reference joints. A sample
+    is solved when the pose error (log6, m and rad) is below ``TOL``; different starts therefore give joints
+    that agree to about ``TOL`` (rad), not to the last bit (docs/semantics.md, "Performance").
+    """
 
     ITERATIONS = 200
     TOL = 1e-10  # metres / radians
     DAMPING = 1e-6
+    #: start a path sample from the extrapolation of the two before it (False: from the sample before it)
+    EXTRAPOLATE = False
 
     def config_of(self, q) -> Config:
         return Config()
@@ -359,24 +368,30 @@ class NumericSolver(Solver):
 
         r = self.robot
         model = r.pin_model
-        data = model.createData()
-        fid = model.getFrameId(r.tip_frame)
+        data, fid = r._pin_data()
+        local = pin.ReferenceFrame.LOCAL
         T = units.pose_to_si(np.asarray(T, dtype=np.float64).reshape(-1, 4, 4))
         lo, hi = units.joints_to_si(r.range[:, 0], r.prismatic), units.joints_to_si(r.range[:, 1], r.prismatic)
         q = units.joints_to_si(q_ref, r.prismatic).copy()
+        q_before = None  # the sample before the last solved one (for the extrapolated start)
+        damping = self.DAMPING * np.eye(6)
         out = np.full((len(T), r.n), np.nan)
         for k, Tk in enumerate(T):
             target = pin.SE3(Tk[:3, :3].copy(), Tk[:3, 3].copy())
+            solved = q
+            if self.EXTRAPOLATE and path and q_before is not None:
+                q = np.clip(2.0 * q - q_before, lo, hi)
             for _ in range(self.ITERATIONS):
-                pin.framesForwardKinematics(model, data, q)
-                err = pin.log6(data.oMf[fid].actInv(target)).vector
+                pin.computeJointJacobians(model, data, q)
+                err = pin.log6(pin.updateFramePlacement(model, data, fid).actInv(target)).vector
                 if np.linalg.norm(err) < self.TOL:
                     break
-                J = pin.computeFrameJacobian(model, data, q, fid, pin.ReferenceFrame.LOCAL)
-                dq = J.T @ np.linalg.solve(J @ J.T + self.DAMPING * np.eye(6), err)
+                J = pin.getFrameJacobian(model, data, fid, local)
+                dq = J.T @ np.linalg.solve(J @ J.T + damping, err)
                 q = np.clip(q + dq, lo, hi)
             else:
                 break  # no convergence: this sample and the rest stay NaN
+            q_before = solved
             out[k] = units.joints_from_si(q, r.prismatic)
         return out, ~np.isnan(out).any(axis=1)
 
