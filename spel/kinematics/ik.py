@@ -26,6 +26,9 @@ from .frames import inv_pose, rot_from_axis_angle
 SHOULDER_EPS = 1e-6
 #: Below this |sin J5| the wrist is singular (J4 and J6 turn about one line).
 WRIST_EPS = 1e-9
+#: Samples per block in batch kinematics: the arrays stay in cache and numpy's (3n, 3) @ (3, 3) products stay
+#: below the size at which OpenBLAS starts threads (slower on a busy 2-core machine, docs/semantics.md).
+CHUNK = 4096
 
 
 @dataclass(frozen=True)
@@ -282,11 +285,23 @@ class SphericalWristSolver(Solver):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
         q_ref = np.asarray(q_ref, dtype=np.float64)
         cfg = (config or Config()).merged(self.config_of_cached(q_ref))
+        q = np.empty((len(T), 6))
+        for a in range(0, len(T), CHUNK):  # blocks: cache-sized, and small enough for single-threaded BLAS
+            q[a:a + CHUNK] = self._solve_block(T[a:a + CHUNK], q_ref, cfg, config, path)
+        if path:
+            q = self._turns(q, q_ref, True, config)  # continuity runs along the whole path
+        ok = ~np.isnan(q).any(axis=1)
+        return q, ok
+
+    def _solve_block(self, T, q_ref, cfg: Config, config: Config | None, path: bool):
+        """Joints (deg) of poses T (N, 4, 4) on the branch ``cfg``; off a path also on their turns (flags)."""
         W = T[:, :3, 3] - np.einsum("nij,j->ni", T[:, :3, :3], self.v_flange)
         q123 = self._arm(W, cfg.hand, cfg.elbow, np.radians(q_ref[0]) * self.s1)
         q456 = self._wrist(T[:, :3, :3], np.nan_to_num(q123), cfg.wrist, np.radians(q_ref[3]))
         q = np.degrees(np.concatenate([q123, q456], axis=1))
-        if not path and config is not None and (config.j4f is not None or config.j6f is not None):
+        if path:
+            return q
+        if config is not None and (config.j4f is not None or config.j6f is not None):
             rng = self.robot.range
             if config.j4f is not None:
                 q[:, 3] = turn_with_flag(q[:, 3], config.j4f, j4flag_of, *rng[3])
@@ -294,11 +309,8 @@ class SphericalWristSolver(Solver):
                 q[:, 5] = turn_with_flag(q[:, 5], config.j6f, j6flag_of, *rng[5])
             free = [j for j, f in ((0, None), (1, None), (2, None), (3, config.j4f), (4, None), (5, config.j6f))
                     if f is None]
-            q = self._turns(q, q_ref, False, config, joints=free)
-        else:
-            q = self._turns(q, q_ref, path, config)
-        ok = ~np.isnan(q).any(axis=1)
-        return q, ok
+            return self._turns(q, q_ref, False, config, joints=free)
+        return self._turns(q, q_ref, False, config)
 
 
 class ScaraSolver(Solver):

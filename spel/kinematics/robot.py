@@ -81,6 +81,10 @@ class RobotModel:
         a joint about a principal axis (every joint of the shipped robots) turns two columns of R in place
         instead of multiplying by a Rodrigues matrix."""
         q = np.asarray(q, dtype=np.float64)
+        from .ik import CHUNK
+
+        if q.ndim == 2 and len(q) > CHUNK:  # blocks (see ik.CHUNK)
+            return np.concatenate([self.fk_batch(q[a:a + CHUNK]) for a in range(0, len(q), CHUNK)])
         q_si = units.joints_to_si(q, self.prismatic)
         shape = q.shape[:-1]
         m = int(np.prod(shape))
