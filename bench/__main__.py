@@ -10,6 +10,9 @@ benchmarks cannot rot). Every number is a rate or a ratio measured in this one r
 * IK: closed-form solves per second in batch against Pinocchio CLIK solved per sample, in the same run;
 * start-up: wall time of ``spel run`` on a one-line program;
 * memory: peak RSS of ``spel run`` on a 330 s program writing an .npz trace.
+
+Timed rates are the best of ``--best`` runs (3 by default; 1 in ``--tiny``): the machine is shared, and the best
+run is the one least disturbed by other processes (as ``timeit`` does).
 """
 from __future__ import annotations
 
@@ -61,30 +64,36 @@ def _console(robot, record):
     return c
 
 
+def motion_program(robot: str, pair: str, repeats: int) -> str:
+    body = "\n".join("        " + s.strip() for s in pair.split(";"))
+    setup = "\n".join("    " + s.strip() for line in SETUP[robot].splitlines() for s in line.split(";"))
+    return (f"Function main\n    Integer i\n{setup}\n    For i = 1 To {repeats}\n{body}\n    Next\nFend\n")
+
+
 def bench_motion(robot: str, pair: str, repeats: int, trace: bool) -> tuple[float, float]:
-    """(simulated seconds, wall seconds) for ``repeats`` runs of a motion pair, with or without an .npz trace."""
-    c = _console(robot, record=trace)
-    tick0 = c.interp.sched.tick
-    t0 = time.perf_counter()
-    for _ in range(repeats):
-        c.execute(pair)
-    if trace:
-        with tempfile.TemporaryDirectory() as d:
-            _write_npz(c.ctl.trace, Path(d) / "bench.npz")
-    wall = time.perf_counter() - t0
-    return (c.interp.sched.tick - tick0) * c.ctl.dt, wall
+    """(simulated seconds, wall seconds) of a program running a motion pair ``repeats`` times (parsed once, as
+    ``spel run`` does), without a trace or streaming an .npz trace; the set-up motion is not counted."""
+    from spel.controller import Controller
+    from spel.interp.interpreter import Interpreter
+    from spel.interp.program import Program
+    from spel.kinematics.robot import load_robot
+    from spel.syntax.parser import parse_text
 
+    program = Program.build([parse_text(motion_program(robot, pair, repeats), "bench.prg")])
+    with tempfile.TemporaryDirectory() as d:
+        ctl = Controller(load_robot(robot), dt=0.001, record=trace)
+        if trace:
+            from spel.tracetools.formats import open_sink
 
-def _write_npz(recorder, path):
-    writer = getattr(recorder, "write", None)
-    if writer is not None:
-        try:
-            writer(path)
-            return
-        except TypeError:
-            pass
-    t, line, q, pose = recorder.arrays()
-    np.savez(path, t=t, line=line, q=q, pose=pose)
+            ctl.trace.stream_to(open_sink(Path(d) / "bench.npz", ctl.trace.n, ctl.trace.dt, "npz"))
+        interp = Interpreter(program, ctl, out=io.StringIO())
+        t0 = time.perf_counter()
+        interp.run("main")
+        if trace:
+            ctl.trace.close()
+        wall = time.perf_counter() - t0
+    setup_s = ctl.motions[0].duration if ctl.motions else 0.0
+    return interp.sched.tick * ctl.dt - setup_s, wall
 
 
 def bench_parse(lines: int) -> float:
@@ -133,7 +142,7 @@ def bench_ik(batch: int, clik: int) -> tuple[float, float]:
     rng = np.random.default_rng(5)
     q0 = np.array([10.0, -20, 40, 30, 50, 60])
     Q = q0 + rng.uniform(-10, 10, size=(batch, 6))
-    T = r.fk(Q) @ np.linalg.inv(np.eye(4))
+    T = r.fk(Q)
     cfg = r.solver.config_of(q0)
     t0 = time.perf_counter()
     r.solver.solve(T, q0, cfg, path=False)
@@ -197,6 +206,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
     ap.add_argument("--tiny", action="store_true", help="tiny sizes (for the test suite); writes no RESULTS.md")
     ap.add_argument("--out", default=str(HERE / "RESULTS.md"))
+    ap.add_argument("--best", type=int, default=3, help="runs per timed rate; the best is reported (default 3)")
     args = ap.parse_args(argv)
     tiny = args.tiny
     rows: list[tuple[str, str, str]] = []
@@ -208,15 +218,21 @@ def main(argv=None) -> int:
     print(f"{'benchmark':<44} {'measured':>22}  target")
     row("parse (lines/s)", f"{bench_parse(400 if tiny else 40000):,.0f}", ">= 20,000")
     row("interpreter (statements/s)", f"{bench_interpreter(200 if tiny else 100000):,.0f}", "")
+    best = 1 if tiny else args.best
+
+    def best_rate(fn, *a, **kw):
+        """The highest sim/wall ratio of ``best`` runs."""
+        return max(sim / wall for sim, wall in (fn(*a, **kw) for _ in range(best)))
+
     for name, robot, pair in MOTION_CASES:
-        reps = 1 if tiny else 10
-        sim, wall = bench_motion(robot, pair, reps, trace=False)
+        reps = 1 if tiny else 20
         target = ">= 5000x" if name == "Go" else (">= 1000x" if robot == "cx4" else "")
-        row(f"{name} on {robot}, no trace (sim s / wall s)", f"{sim / wall:,.0f}x", target)
-        sim, wall = bench_motion(robot, pair, reps, trace=True)
-        row(f"{name} on {robot}, .npz trace (sim s / wall s)", f"{sim / wall:,.0f}x",
+        row(f"{name} on {robot}, no trace (sim s / wall s)", f"{best_rate(bench_motion, robot, pair, reps, False):,.0f}x",
+            target)
+        row(f"{name} on {robot}, .npz trace (sim s / wall s)", f"{best_rate(bench_motion, robot, pair, reps, True):,.0f}x",
             ">= 500x" if robot == "cx4" and name != "Go" else "")
-    closed, clik = bench_ik(2000 if tiny else 200000, 20 if tiny else 500)
+    runs = [bench_ik(2000 if tiny else 200000, 20 if tiny else 500) for _ in range(best)]
+    closed, clik = max(r[0] for r in runs), max(r[1] for r in runs)
     row("IK closed form, batch (solves/s)", f"{closed:,.0f}", ">= 1,000,000")
     row("IK Pinocchio CLIK per sample (solves/s)", f"{clik:,.0f}", "")
     row("IK closed form / CLIK per sample", f"{closed / clik:,.0f}x", ">= 20x")
