@@ -78,6 +78,10 @@ ERRORS: dict[int, tuple[str, str]] = {
     2513: ("epson", "Point label is not defined"),
     2532: ("epson", "Cannot calculate the point position because of undefined data"),
     2559: ("epson", "Motor is off"),
+    # 2990s: limits where Epson's number is not published (the run limits are the emulator's own)
+    2990: ("project", "Simulated time limit reached (spel run --max-time)"),
+    2991: ("project", "Statement limit reached (spel run --max-steps)"),
+    2992: ("project", "Array has more elements than its kind allows (local 2000, Global Preserve 4000, Global 100000)"),
     # 3000s: build (compile) errors
     3000: ("project", "Syntax error"),
     3001: ("project", "Block structure error"),
@@ -86,6 +90,9 @@ ERRORS: dict[int, tuple[str, str]] = {
     3004: ("project", "Variable is not declared"),
     3005: ("project", "Cannot read the file"),
     3006: ("project", "Command is parsed but not emulated"),
+    3010: ("project", "Source line longer than 512 characters"),
+    3011: ("project", "Nesting too deep"),
+    3012: ("project", "Number out of range in the source"),
     3108: ("epson", "Undefined label"),
     # 4000s: motion
     4001: ("project", "Target is outside the joint range"),

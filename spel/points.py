@@ -10,6 +10,7 @@ Point arithmetic (docs/semantics.md, "Points"): ``P + P`` and ``P - P`` add/subt
 """
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -166,7 +167,7 @@ def read_pts(path: str | Path) -> dict[int, Point]:
 def parse_pts(text: str, file: str = "<pts>") -> dict[int, Point]:
     points: dict[int, Point] = {}
     cur: dict[str, str] | None = None
-    start = 0
+    start, lines = 0, {}  # lines: field -> its line number, for errors
     for lineno, raw in enumerate(text.splitlines(), start=1):
         line = raw.strip()
         if not line:
@@ -174,32 +175,38 @@ def parse_pts(text: str, file: str = "<pts>") -> dict[int, Point]:
         if cur is None:
             m = re.match(r"^Point\w*\s*\{$", line, re.I)
             if m:
-                cur, start = {}, lineno
+                cur, start, lines = {}, lineno, {}
             elif line.startswith("}") or line.startswith("{"):
                 raise SpelError(7003, "brace outside a Point block", Span(file, lineno, 1))
             continue
         if line == "}":
-            points.update([_point_from_fields(cur, Span(file, start, 1))])
+            points.update([_point_from_fields(cur, Span(file, start, 1), lines)])
             cur = None
             continue
         m = re.match(r'^(\w+)\s*=\s*(".*"|[^\s]*)$', line)
         if not m:
             raise SpelError(7003, f"malformed point field {line!r}", Span(file, lineno, 1))
         cur[m.group(1).lower()] = m.group(2)
+        lines[m.group(1).lower()] = lineno
     if cur is not None:
         raise SpelError(7003, "Point block without closing brace", Span(file, start, 1))
     return points
 
 
-def _point_from_fields(f: dict[str, str], span: Span) -> tuple[int, Point]:
+def _point_from_fields(f: dict[str, str], span: Span, lines: dict[str, int] | None = None) -> tuple[int, Point]:
     def num(key, default=0.0):
         v = f.get(key)
         if v is None or v == "":
             return default
+        where = Span(span.file, lines[key], 1) if lines and key in lines else span  # the field's own line
         try:
-            return float(v)
+            x = float(v)
         except ValueError:
-            raise SpelError(7003, f"field {key} is not a number: {v!r}", span) from None
+            raise SpelError(7003, f"field {key} is not a number: {v!r}", where) from None
+        if not math.isfinite(x) or (key.startswith("n") and x != int(x)):
+            raise SpelError(7003, f"field {key} is not a finite {'whole ' if key.startswith('n') else ''}number: "
+                                  f"{v!r}", where)
+        return x
 
     if "nnumber" not in f:
         raise SpelError(7003, "Point block without nNumber", span)

@@ -130,7 +130,7 @@ def test_savepoints_loadpoints_round_trip(tmp_path):
 def test_malformed_point_file_is_7003_with_line():
     with pytest.raises(SpelError) as ei:
         parse_pts("Point0 {\n\tnNumber=1\n\trX=abc\n}\n", "bad.pts")
-    assert ei.value.number == 7003 and ei.value.span.line == 1
+    assert ei.value.number == 7003 and ei.value.span.line == 3  # the field's own line (issue 9)
     with pytest.raises(SpelError) as ei:
         parse_pts("Point0 {\n\tnNumber=1\n", "bad.pts")
     assert ei.value.number == 7003

@@ -101,7 +101,7 @@ def test_check_reports_every_problem_with_a_caret(tmp_path):
     assert text[0] == f"{c}:2:11: error: unexpected end of line; expected '#', '(', '+' or '-', a name, " \
                       f"a number, a string [3000]"
     assert text[1] == "      x = (1 +" and text[2] == "              ^"
-    assert text[3].startswith(f"{pts}:1:1: error: ") and text[3].endswith("[7003]")
+    assert text[3].startswith(f"{pts}:2:1: error: ") and text[3].endswith("[7003]")
     assert f"{a}:2:3: error: label nowhere is not defined in Function main [3108]" in text
     assert f"{a}:3:3: error: label alsonot is not defined in Function main [3108]" in text
     assert any(t.startswith(f"{b}:1:1: error: Function main is defined twice") for t in text)

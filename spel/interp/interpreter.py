@@ -24,6 +24,7 @@ from . import values as V
 from .control import (ControlFlow, ExitDo, ExitFor, ExitFunction, GotoSignal, ResumeSignal, ReturnSignal,
                       TaskQuit)
 from . import motion_stmt
+from .limits import array_bound, check_array_size
 from .program import Program, walk_lists, walk_stmts
 from .scheduler import NEVER, Scheduler, Task
 
@@ -160,26 +161,44 @@ class Interpreter:
                 if isinstance(d, A.Decl):
                     target = self.globals if d.scope == "global" else mv
                     for v in d.vars:
-                        target[v.name.lower()] = self._new_var(d.type, v, None)
+                        kind = "preserve" if d.preserve and d.scope == "global" else "global"
+                        target[v.name.lower()] = self._new_var(d.type, v, None, kind, d.span)
                 elif isinstance(d, A.Const):
                     value = self.eval(d.expr, None)
                     mv[d.name.lower()] = Variable(d.type or _type_of(value), None,
                                                   V.coerce(d.type, value) if d.type else value, const=True)
 
-    def _new_var(self, typ, vdecl: A.VarDecl, frame):
+    def _new_var(self, typ, vdecl: A.VarDecl, frame, kind: str = "local", span=None):
         if not vdecl.dims:
             return Variable(typ)
+        try:
+            return self._new_array(typ, vdecl, frame, kind)
+        except SpelError as e:
+            if e.span is None:
+                e.span = span  # the declaration's line
+            raise
+
+    def _new_array(self, typ, vdecl: A.VarDecl, frame, kind: str):
         if len(vdecl.dims) > 3:
             raise SpelRuntimeError(2241, f"array {vdecl.name} has more than 3 dimensions")
-        dims = tuple(int(V.number(self.eval(d, frame), "array size")) for d in vdecl.dims)
+        dims = tuple(array_bound(V.number(self.eval(d, frame), "array size"), vdecl.name) for d in vdecl.dims)
         if any(ub < 0 for ub in dims):
             raise SpelRuntimeError(2247, f"array {vdecl.name}: negative size")
+        check_array_size(vdecl.name, typ, dims, kind)
         return Variable(typ, dims)
 
     def module_vars_of(self, fn: A.Function):
         return self.module_vars[self.program.module_of[fn.key].file]
 
     # ---- running -------------------------------------------------------------------------------------------
+    def interrupt(self):
+        """Stop the run from another thread (Ctrl+C): every task quits before its next statement."""
+        sched = self.sched
+        if sched.failure is None:
+            sched.failure = TaskQuit()
+        for t in list(sched.tasks.values()):
+            t.quit = True
+
     def run(self, function: str = "main", args=()):
         fn = self.program.functions.get(function.lower())
         if fn is None:
@@ -263,7 +282,7 @@ class Interpreter:
         frame.stmt = stmt
         self.steps += 1
         if self.steps > self.max_steps:
-            raise SpelRuntimeError(2280, f"step limit reached ({self.max_steps:g} statements)")
+            raise SpelRuntimeError(2991, f"step limit reached ({self.max_steps:g} statements)")
         task = frame.task
         if task.quit:
             raise TaskQuit()
@@ -271,7 +290,14 @@ class Interpreter:
             self._check_traps(frame)
         if self.tracer is not None:
             self.tracer.on_line(task, frame, stmt)
-        self._exec[type(stmt)](stmt, frame)
+        try:
+            self._exec[type(stmt)](stmt, frame)
+        except OverflowError:  # a number too large for its conversion (int(inf), Exp(1000), 10 ^ 400)
+            raise SpelRuntimeError(2243, "Overflow: a value is infinite or too large") from None
+        except ValueError as exc:  # int(nan): a NaN reached a conversion (e.g. from 1e999 - 1e999)
+            if "NaN" not in str(exc):
+                raise
+            raise SpelRuntimeError(2243, "Overflow: a value is not a number (NaN)") from None
 
     def exec_nothing(self, stmt, frame):
         pass
@@ -490,13 +516,24 @@ class Interpreter:
 
                 spawn_function(self, None, fn, [], span)
 
+    def _array_kind(self, name: str, var, frame) -> str:
+        """Which element limit applies to ``var`` (spel.interp.limits): local, Global Preserve or global."""
+        if frame is not None and frame.locals.get(name.lower()) is var:
+            return "local"
+        preserved = {v.name.lower() for m in self.program.modules for d in m.decls
+                     if isinstance(d, A.Decl) and d.preserve and d.scope == "global" for v in d.vars}
+        return "preserve" if name.lower() in preserved else "global"
+
     def exec_redim(self, stmt: A.Redim, frame):
         var = self.lookup(stmt.name, frame)
         if var is None or var.dims is None:
             raise SpelRuntimeError(2248, f"Redim: {stmt.name} is not an array")
-        dims = tuple(int(V.number(self.eval(d, frame))) for d in stmt.dims)
+        dims = tuple(array_bound(V.number(self.eval(d, frame)), stmt.name) for d in stmt.dims)
         if stmt.preserve and (len(dims) != 1 or len(var.dims) != 1):
             raise SpelRuntimeError(2249, "Redim Preserve works only on 1-dimensional arrays")
+        if any(ub < 0 for ub in dims):
+            raise SpelRuntimeError(2247, f"Redim {stmt.name}: negative size")
+        check_array_size(stmt.name, var.type, dims, self._array_kind(stmt.name, var, frame))
         new = Variable(var.type, dims)
         if stmt.preserve:
             keep = min(len(new.value), len(var.value))
@@ -523,7 +560,7 @@ class Interpreter:
             frame.locals[p.name.lower()] = self._bind_arg(p, args[k], caller, values)
         for d in self._hoisted_decls(fn):
             for v in d.vars:
-                frame.locals.setdefault(v.name.lower(), self._new_var(d.type, v, frame))
+                frame.locals.setdefault(v.name.lower(), self._new_var(d.type, v, frame, span=d.span))
         if fn.type:
             frame.locals[fn.key] = Variable(fn.type)
         task.frames.append(frame)
@@ -885,12 +922,15 @@ def _type_of(value) -> str:
 def run_in_big_stack(fn, *args):
     """Run ``fn`` in a thread with a large stack (deep SPEL+ recursion stays clear of the C stack limit)."""
     result, error = [], []
+    done = threading.Event()
 
     def target():
         try:
             result.append(fn(*args))
         except BaseException as exc:  # noqa: BLE001 - handed back to the caller
             error.append(exc)
+        finally:
+            done.set()
 
     old = threading.stack_size()
     threading.stack_size(256 * 1024 * 1024)
@@ -899,6 +939,14 @@ def run_in_big_stack(fn, *args):
         th.start()
     finally:
         threading.stack_size(old)
+    try:
+        done.wait()  # not th.join(): a join interrupted by Ctrl+C may mark a running thread stopped (CPython 3.11)
+    except KeyboardInterrupt:  # Ctrl+C: stop the program's thread before anyone closes its trace
+        stop = getattr(getattr(fn, "__self__", None), "interrupt", None)
+        if stop is not None:
+            stop()
+        done.wait(5.0)
+        raise
     th.join()
     if error:
         raise error[0]

@@ -157,7 +157,7 @@ class Scheduler:
                 return
             if target > self.tick:
                 if target > self.max_ticks:
-                    exc = SpelRuntimeError(2280, f"simulated time limit reached ({self.max_ticks * self.dt:g} s)")
+                    exc = SpelRuntimeError(2990, f"simulated time limit reached ({self.max_ticks * self.dt:g} s)")
                     if nxt is me:
                         me.state = "ready"
                         raise exc

@@ -8,6 +8,7 @@ from __future__ import annotations
 from ..errors import SpelSyntaxError
 from . import ast as A
 
+MAX_BLOCK_DEPTH = 100  # If/For/Do/While/Select blocks inside one another (a project limit, docs/semantics.md)
 _OPENER_NAMES = {"if": "If", "for": "For", "do": "Do", "while": "While", "select": "Select"}
 _CLOSERS = {"endif": "EndIf", "next": "Next", "loop": "Loop", "wend": "Wend", "send": "Send",
             "elseif": "ElseIf", "else": "Else", "case": "Case", "default": "Default", "fend": "Fend"}
@@ -23,6 +24,7 @@ class _Folder:
     def __init__(self, stmts):
         self.stmts = stmts
         self.i = 0
+        self.depth = 0  # open blocks around the statement being folded
 
     def body(self, until: set[str], opener) -> tuple[list[A.Stmt], A.Marker | None]:
         """Statements up to a marker in ``until`` (returned), or to the end (``None``) when opener is None."""
@@ -34,7 +36,11 @@ class _Folder:
                 if s.kind in until:
                     return out, s
                 if s.kind in _OPENER_NAMES:
+                    self.depth += 1
+                    if self.depth > MAX_BLOCK_DEPTH:
+                        raise SpelSyntaxError(f"blocks nested deeper than {MAX_BLOCK_DEPTH}", s.span, number=3011)
                     out.append(self.block(s))
+                    self.depth -= 1
                     continue
                 if s.kind == "fend" and opener is not None:
                     raise _err(opener, f"{_describe(opener)} without {_closer_for(opener)}")

@@ -15,6 +15,7 @@ from pathlib import Path
 from ..errors import Span, SpelSyntaxError
 
 MAX_INCLUDE_DEPTH = 16
+MAX_LINE_LENGTH = 512  # characters per source line (Epson User's Guide, "Program rules")
 MAX_EXPANSION_DEPTH = 32
 
 _DIRECTIVE = re.compile(r"^\s*#\s*(\w+)\s*(.*?)\s*$")
@@ -121,6 +122,9 @@ class Preprocessor:
         active: list[bool] = []  # one entry per open #if; a line is kept when all are True
         for lineno, raw in enumerate(text.splitlines(), start=1):
             span = Span(file, lineno, 1)
+            if len(raw) > MAX_LINE_LENGTH:
+                raise SpelSyntaxError(f"line is {len(raw)} characters long; a line holds at most {MAX_LINE_LENGTH}",
+                                      Span(file, lineno, MAX_LINE_LENGTH + 1), number=3010)
             m = _DIRECTIVE.match(raw)
             if m and raw.lstrip().startswith("#"):
                 word, rest = m.group(1).lower(), m.group(2)

@@ -442,7 +442,7 @@ class _Climber:
     __slots__ = ("items", "i", "span_of", "depth")
 
     def __init__(self, items, span_of):
-        self.items, self.i, self.span_of, self.depth = items, 0, span_of, 0
+        self.items, self.i, self.span_of, self.depth = items, 0, span_of, -1  # -1: the outermost parse
 
     def parse(self, min_prec: int = 0):
         self.depth += 1  # operators nested in one another (--1, 2^2^2): bounded, never a RecursionError

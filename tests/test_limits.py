@@ -1,0 +1,207 @@
+"""Limits (issue 9): every capacity a program can exceed ends in a SPEL+ error with its number and line.
+
+Expected numbers and sizes come from the reference (§2 arrays: local 2000 elements / 200 Strings, Global Preserve
+4000 / 400, Global and module 100000 / 10000; strings 255; call nesting 2020), Epson's User's Guide (512 characters
+a line) and the project's table (docs/semantics.md, "Limits (issue 9)").
+"""
+from __future__ import annotations
+
+import pytest
+
+from helpers import run_source
+from spel.errors import ERRORS, SpelError
+from spel.syntax.parser import parse_file, parse_text
+
+
+def error_of(src: str, **kw) -> SpelError:
+    with pytest.raises(SpelError) as ei:
+        run_source(src, **kw)
+    return ei.value
+
+
+def body(lines: str, decls: str = "") -> str:
+    return decls + "Function main\n" + lines + "\nFend\n"
+
+
+# ---- run limits: numbers of their own, not Epson's Wait timeout (2280) -------------------------------------
+def test_time_limit_is_2990_at_the_waiting_line():
+    e = error_of(body("  Print 1\n  Wait 5\n  Print 2"), max_time=2.0)
+    assert e.number == 2990 and e.span.line == 3
+    assert ERRORS[2990][0] == "project" and 2990 != 2280
+
+
+def test_step_limit_is_2991_and_counts_statements():
+    src = body("  Integer i\n  Do\n    i = i + 1\n  Loop")
+    e = error_of(src, max_steps=1000)
+    assert e.number == 2991 and e.span.line == 4
+    # the limit is N statements: three Prints run under max_steps=3, the fourth is refused at its own line
+    out, _, _ = run_source(body("  Print 1\n  Print 2\n  Print 3"), max_steps=3)
+    assert out.split() == ["1", "2", "3"]
+    assert error_of(body("  Print 1\n  Print 2\n  Print 3\n  Print 4"), max_steps=3).span.line == 5
+
+
+def test_a_wait_forever_with_steps_left_is_still_bounded_by_time():
+    # Wait 10 with a 1 s budget: never sleeps in wall time, ends at once with 2990
+    assert error_of(body("  Wait 10"), max_time=1.0).number == 2990
+
+
+# ---- arrays -------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("decl, ok", [
+    ("  Integer a(1999)", True),          # 2000 elements: the local limit
+    ("  Integer a(2000)", False),         # 2001
+    ("  Real a(9, 9, 19)", True),         # 10*10*20 = 2000
+    ("  Real a(9, 9, 20)", False),        # 2100
+    ("  String s$(199)", True),           # 200 Strings
+    ("  String s$(200)", False),
+])
+def test_local_array_limits(decl, ok):
+    src = body(decl + "\n  Print 7")
+    if ok:
+        assert run_source(src)[0].strip() == "7"
+    else:
+        e = error_of(src)
+        assert e.number == 2992 and e.span.line == 2 and "local" in e.message
+
+
+@pytest.mark.parametrize("decl, ok", [
+    ("Global Integer g(99999)\n", True), ("Global Integer g(100000)\n", False),
+    ("Global String g$(9999)\n", True), ("Global String g$(10000)\n", False),
+    ("Global Preserve Integer g(3999)\n", True), ("Global Preserve Integer g(4000)\n", False),
+    ("Global Preserve String g$(399)\n", True), ("Global Preserve String g$(400)\n", False),
+    ("Integer m(99999)\n", True), ("Integer m(100000)\n", False),   # a module variable
+])
+def test_global_and_module_array_limits(decl, ok):
+    src = body("  Print 7", decls=decl)
+    if ok:
+        assert run_source(src)[0].strip() == "7"
+    else:
+        e = error_of(src)
+        assert e.number == 2992 and e.span.line == 1
+
+
+def test_redim_beyond_the_limit_is_2992_and_keeps_the_array():
+    src = body("  Integer a(10)\n  OnErr GoTo h\n  Redim a(2000)\n  Exit Function\nh:\n  Print Err, \" \", UBound(a)")
+    assert run_source(src)[0].strip() == "2992 10"
+    assert error_of(body("  Integer a(10)\n  Redim a(999999999)")).number == 2992   # no gigabytes allocated
+    assert error_of(body("  Integer a(1)\n  Redim Preserve a(-1)")).number == 2247
+    out, _, _ = run_source(body("  Integer a(1)\n  Redim a(1999)\n  Print UBound(a)"))
+    assert out.strip() == "1999"
+
+
+def test_redim_of_a_global_uses_the_global_limit():
+    src = body("  Redim g(50000)\n  Print UBound(g)", decls="Global Integer g(1)\n")
+    assert run_source(src)[0].strip() == "50000"
+    assert error_of(body("  Redim g(5000)", decls="Global Preserve Integer g(1)\n")).number == 2992
+
+
+def test_array_sizes_that_are_not_finite_are_overflow():
+    assert error_of(body("  Integer a(10 ^ 400)")).number == 2243
+    e = error_of(body("  Print 1\n  Integer a(1E+300 * 1E+300)"))
+    assert e.number == 2243 and e.span.line == 3
+    assert error_of(body("  Real r\n  r = 1E+300 * 1E+300")).number == 2243  # no variable holds infinity
+
+
+# ---- numbers -----------------------------------------------------------------------------------------------
+def test_number_literal_beyond_double_is_a_build_error():
+    with pytest.raises(SpelError) as ei:
+        parse_text(body("  Print 1e999"), "n.prg")
+    assert ei.value.number == 3012 and (ei.value.span.line, ei.value.span.col) == (2, 9)
+    out, _, _ = run_source(body("  Print 1e300 / 1e299"))
+    assert out.strip() == "10"
+
+
+def test_integer_overflow_on_assignment_is_2243():
+    assert error_of(body("  Integer i\n  i = 32767\n  i = i + 1")).number == 2243
+    assert error_of(body("  Integer i\n  i = -32769")).number == 2243
+    assert error_of(body("  Long n\n  n = 99999999999999999999")).number == 2243
+    assert error_of(body("  Long n\n  n = 2147483648")).number == 2243
+    out, _, _ = run_source(body("  Long n\n  n = -2147483648\n  Print n"))
+    assert out.strip() == "-2147483648"
+
+
+def test_overflow_inside_builtins_is_2243_not_a_python_error():
+    assert error_of(body("  Print Exp(1000)")).number == 2243
+    assert error_of(body("  Integer a(3)\n  Print a(10 ^ 400)")).number == 2243
+    assert error_of(body("  Print Chr$(10 ^ 400)")).number == 2243
+    e = error_of(body("  Print 1\n  Print Int(1E+300 * 1E+300 - 1E+300 * 1E+300)"))
+    assert e.number == 2243 and e.span.line == 3  # inf - inf is NaN
+
+
+# ---- source size and nesting ----------------------------------------------------------------------------
+def test_line_length_limit_is_512_characters():
+    ok = '  Print "' + "a" * 200 + '"'
+    assert len(ok) < 512
+    pad = "  Print 1 ' " + "x" * 600
+    assert len(pad[:512]) == 512
+    assert run_source(body(pad[:512]))[0].strip() == "1"
+    with pytest.raises(SpelError) as ei:
+        parse_text(body(pad[:513]), "long.prg")
+    assert ei.value.number == 3010 and (ei.value.span.line, ei.value.span.col) == (2, 513)
+
+
+def test_ten_thousand_parentheses_are_an_error_not_a_recursion_error():
+    with pytest.raises(SpelError) as ei:
+        parse_text(body("  Print " + "(" * 10000 + "1" + ")" * 10000), "deep.prg")
+    assert ei.value.number == 3010
+    # within one line: 250 parentheses parse and evaluate
+    assert run_source(body("  Print " + "(" * 250 + "2" + ")" * 250))[0].strip() == "2"
+
+
+def test_operator_nesting_limit():
+    assert run_source(body("  Print " + "-" * 200 + "3"))[0].strip() == "3"   # even count: +3
+    with pytest.raises(SpelError) as ei:
+        parse_text(body("  Print " + "-" * 201 + "3"), "neg.prg")
+    assert ei.value.number == 3011 and ei.value.span.line == 2
+    with pytest.raises(SpelError) as ei:
+        parse_text(body("  Print 1" + "^1" * 250), "pow.prg")
+    assert ei.value.number == 3011
+
+
+def test_block_nesting_limit_is_100():
+    def nested(n):
+        return body(" If 1 = 1 Then\n" * n + "  Print 5\n" + " EndIf\n" * n)
+    assert run_source(nested(100))[0].strip() == "5"
+    with pytest.raises(SpelError) as ei:
+        parse_text(nested(101), "if.prg")
+    assert ei.value.number == 3011 and ei.value.span.line == 102
+    with pytest.raises(SpelError) as ei:
+        parse_text(nested(5000), "if.prg")
+    assert ei.value.number == 3011
+    loops = body("  Integer i\n" + "  For i = 1 To 1\n" * 101 + "  Next\n" * 101)
+    with pytest.raises(SpelError) as ei:
+        parse_text(loops, "for.prg")
+    assert ei.value.number == 3011
+
+
+def test_call_depth_and_string_length():
+    e = error_of("Function down(n As Long)\n  down n + 1\nFend\n" + body("  down 1"))
+    assert e.number == 2020
+    out, _, _ = run_source("Function down(n As Long) As Long\n  If n >= 255 Then\n    down = n\n  Else\n"
+                           "    down = down(n + 1)\n  EndIf\nFend\n" + body("  Print down(1)"))
+    assert out.strip() == "255"   # 255 nested calls under main: 256 frames, the limit
+    assert error_of(body('  String s$\n  s$ = String$(255, "a")\n  s$ = s$ + "b"')).number == 2370
+
+
+def test_huge_program_parses_and_runs():
+    n = 30000
+    src = body("  Long i\n" + "  i = i + 1\n" * n + "  Print i")
+    out, _, interp = run_source(src)
+    assert out.strip() == str(n)
+
+
+def test_include_depth_and_cycles(tmp_path):
+    (tmp_path / "a.inc").write_text('#include "b.inc"\n')
+    (tmp_path / "b.inc").write_text('#include "a.inc"\n')
+    (tmp_path / "m.prg").write_text('#include "a.inc"\n' + body("  Print 1"))
+    with pytest.raises(SpelError) as ei:
+        parse_file(tmp_path / "m.prg")
+    e = ei.value
+    assert e.number == 3000 and "cycle" in e.message and e.span.file.endswith("b.inc") and e.span.line == 1
+    for k in range(20):
+        (tmp_path / f"d{k}.inc").write_text(f'#include "d{k + 1}.inc"\n')
+    (tmp_path / "d20.inc").write_text("#define X 1\n")
+    (tmp_path / "deep.prg").write_text('#include "d0.inc"\n' + body("  Print X"))
+    with pytest.raises(SpelError) as ei:
+        parse_file(tmp_path / "deep.prg")
+    # m.prg includes d0 (depth 1) ... d15 would be the 17th file: refused at d14.inc's #include line
+    assert ei.value.number == 3000 and "16" in ei.value.message and ei.value.span.file.endswith("d14.inc")
