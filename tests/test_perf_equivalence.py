@@ -181,3 +181,34 @@ def test_trace_poses_agree_with_pinocchio_sparsely():
         assert np.abs(pose[k] - expect).max() < TOL
     end_move = np.nonzero(line == 10)[0][-1]
     assert np.abs(pose[end_move] - [300, 200, 300, 30, 0, 170]).max() < 1e-6
+
+
+@pytest.mark.parametrize("flags", [{}, {"hand": "L"}, {"elbow": "B"}, {"wrist": "F"}, {"j4f": 1, "j6f": -1},
+                                   {"j6f": 2}])
+def test_one_pose_in_floats_equals_the_batch_block(flags):
+    """A single target takes the Python-float path (``_solve_one``); it equals the numpy block path within 1e-9,
+    on reachable poses, unreachable ones (NaN), and at the wrist singularity (J5 = 0)."""
+    from spel.kinematics.ik import Config
+
+    r = load_robot("cx4")
+    s = r.solver
+    rng = np.random.default_rng(21)
+    q0 = np.array([10.0, -20, 40, 30, 50, 60])
+    Q = q0 + rng.uniform(-60, 60, size=(200, 6))
+    Q[:10, 4] = 0.0  # wrist singular
+    T = r.fk(Q)
+    T[10:15, :3, 3] *= 5.0  # out of reach
+    config = Config(**flags) if flags else None
+    cfg = (config or Config()).merged(s.config_of(q0))
+    block = s._solve_block(T, q0, cfg, config, False)
+    for k in range(len(T)):
+        one = np.array(s._solve_one(T[k], q0, cfg, config))
+        assert np.array_equal(np.isnan(one), np.isnan(block[k])), k
+        if abs(block[k, 4]) < 1e-3:
+            # at the wrist singularity (|J5| ~ 1e-6 deg from rounding) J4 and J6 are ill-conditioned in both paths
+            assert np.abs(np.nan_to_num(one[[0, 1, 2, 4]] - block[k, [0, 1, 2, 4]])).max() < TOL, k
+            continue
+        assert np.abs(np.nan_to_num(one - block[k])).max() < TOL, k
+    assert np.isnan(block[10:15]).any(axis=1).all()  # the cases are exercised
+    q, ok = s.solve(T[0:1], q0, config)  # and solve() takes that path for one pose
+    assert np.abs(np.nan_to_num(q[0] - block[0])).max() < TOL

@@ -15,6 +15,7 @@ joint range nearest to a reference (the previous sample on a path, the current j
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -285,6 +286,9 @@ class SphericalWristSolver(Solver):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
         q_ref = np.asarray(q_ref, dtype=np.float64)
         cfg = (config or Config()).merged(self.config_of_cached(q_ref))
+        if len(T) == 1 and not path and self._principal_arm is not None:
+            q = np.array([self._solve_one(T[0], q_ref, cfg, config)])
+            return q, ~np.isnan(q).any(axis=1)
         q = np.empty((len(T), 6))
         for a in range(0, len(T), CHUNK):  # blocks: cache-sized, and small enough for single-threaded BLAS
             q[a:a + CHUNK] = self._solve_block(T[a:a + CHUNK], q_ref, cfg, config, path)
@@ -311,6 +315,135 @@ class SphericalWristSolver(Solver):
                     if f is None]
             return self._turns(q, q_ref, False, config, joints=free)
         return self._turns(q, q_ref, False, config)
+
+
+    def _solve_one(self, T, q_ref, cfg: Config, config: Config | None) -> list:
+        """One target pose (a motion's end point) in Python floats: the same formulas as ``_solve_block``
+        (``_arm``, the principal-axis ``_wrist``, flags and turns) without the cost of numpy calls on one sample.
+        Agrees with the batch path within 1e-9 deg (tests/test_perf_equivalence.py)."""
+        (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz) = T[:3].tolist()
+        v0, v1, v2 = self._v_list
+        wx, wy, wz = px - (r00 * v0 + r01 * v1 + r02 * v2), py - (r10 * v0 + r11 * v1 + r12 * v2), \
+            pz - (r20 * v0 + r21 * v1 + r22 * v2)
+        nan = math.nan
+        # arm: J1-J3 (rad), as _arm
+        rr = math.hypot(wx, wy)
+        sgn = 1.0 if cfg.hand == "R" else -1.0
+        q1 = math.radians(q_ref[0]) * self.s1 if rr < SHOULDER_EPS else math.atan2(-sgn * wx, sgn * wy)
+        d0, d1 = sgn * rr - self.O2[0], wz - self.O2[1]
+        (a0, a1), (b0, b1) = self._a_list, self._b_list
+        A, Bc, K, base, ab2 = self._arm_consts
+        cosarg = ((d0 * d0 + d1 * d1) - ab2) / 2.0 / K
+        if not abs(cosarg) <= 1.0 + 1e-12:
+            q123 = [nan, nan, nan]
+        else:
+            acos = math.acos(min(max(cosarg, -1.0), 1.0))
+            ang_d = math.atan2(d1, d0)
+            side = 1.0 if d0 >= 0 else -1.0
+            sols = []
+            for th3 in (base + acos, base - acos):
+                c3, s3 = math.cos(th3), math.sin(th3)
+                th2 = ang_d - math.atan2(a1 + b0 * s3 + b1 * c3, a0 + b0 * c3 - b1 * s3)
+                c2, s2 = math.cos(th2), math.sin(th2)
+                above = (d0 * (a0 * s2 + a1 * c2) - d1 * (a0 * c2 - a1 * s2)) * side >= 0
+                sols.append((th2, th3, above))
+            th2, th3, _ = sols[0] if sols[0][2] == (cfg.elbow == "A") else sols[1]
+            q123 = [q1 * self.s1, th2 * self.s2, th3 * self.s3]
+        # wrist: J4-J6 (rad), as the principal-axis branch of _wrist (NaN arm -> 0, as nan_to_num)
+        g1, g2, g3 = (0.0 if math.isnan(v) else v for v in q123)
+        s1, (t2, t3) = self._principal_arm
+        e1, e23 = s1 * g1, t2 * g2 + t3 * g3
+        c, s = math.cos(e1), math.sin(e1)
+        x0 = (c * r00 + s * r10, c * r01 + s * r11, c * r02 + s * r12)
+        x1 = (c * r10 - s * r00, c * r11 - s * r01, c * r12 - s * r02)
+        c, s = math.cos(e23), math.sin(e23)
+        M = (x0, tuple(c * x1[i] + s * (r20, r21, r22)[i] for i in range(3)),
+             tuple(c * (r20, r21, r22)[i] - s * x1[i] for i in range(3)))
+        C, Bm = self._R0tB_list, self._B_list
+        MC = [[M[k][0] * C[0][j] + M[k][1] * C[1][j] + M[k][2] * C[2][j] for j in range(3)] for k in range(3)]
+        Mp = [[Bm[0][i] * MC[0][j] + Bm[1][i] * MC[1][j] + Bm[2][i] * MC[2][j] for j in range(3)] for i in range(3)]
+        cb = min(max(Mp[1][1], -1.0), 1.0)
+        sb = math.sqrt(1.0 - cb * cb)
+        sw = 1.0 if cfg.wrist == "NF" else -1.0
+        b = math.atan2(sw * sb, cb)
+        if sb < WRIST_EPS:
+            a = math.radians(q_ref[3])
+            c6 = math.atan2(Mp[0][2], Mp[0][0]) - a
+        else:
+            a = math.atan2(sw * Mp[0][1], sw * Mp[2][1])
+            c6 = math.atan2(sw * Mp[1][0], -sw * Mp[1][2])
+        q = [math.degrees(v) for v in q123 + [a, b, self.sigma6 * c6]]
+        # turns, as _solve_block off a path
+        rng = self.robot.range
+        free = [0, 1, 2, 3, 4, 5]
+        if config is not None and config.j4f is not None:
+            q[3] = _turn_with_flag_one(q[3], config.j4f, j4flag_of, rng[3, 0], rng[3, 1])
+            free.remove(3)
+        if config is not None and config.j6f is not None:
+            q[5] = _turn_with_flag_one(q[5], config.j6f, j6flag_of, rng[5, 0], rng[5, 1])
+            free.remove(5)
+        for j in free:
+            q[j] = _nearest_turn_one(q[j], float(q_ref[j]), rng[j, 0], rng[j, 1])
+        return q
+
+    @property
+    def _v_list(self):
+        return self._lists()["v"]
+
+    @property
+    def _a_list(self):
+        return self._lists()["a"]
+
+    @property
+    def _b_list(self):
+        return self._lists()["b"]
+
+    @property
+    def _arm_consts(self):
+        return self._lists()["arm"]
+
+    @property
+    def _R0tB_list(self):
+        return self._lists()["C"]
+
+    @property
+    def _B_list(self):
+        return self._lists()["B"]
+
+    def _lists(self) -> dict:
+        """The solver's constants as Python floats (for ``_solve_one``), computed once."""
+        out = self.__dict__.get("_const_lists")
+        if out is None:
+            a, b = self.a, self.b
+            A = float(a @ b)
+            Bc = float(a[1] * b[0] - a[0] * b[1])
+            out = self.__dict__["_const_lists"] = {
+                "v": self.v_flange.tolist(), "a": a.tolist(), "b": b.tolist(), "C": self._R0tB.tolist(),
+                "B": self.B.tolist(), "arm": (A, Bc, math.hypot(A, Bc), math.atan2(Bc, A), float(a @ a + b @ b))}
+        return out
+
+
+def _nearest_turn_one(angle: float, ref: float, lo: float, hi: float) -> float:
+    """:func:`nearest_turn` for one value (Python floats; ``round`` halves to even like ``np.round``)."""
+    if math.isnan(angle):
+        return angle
+    k = round((ref - angle) / 360.0)
+    best = angle + 360.0 * k
+    for shift in (0.0, 360.0, -360.0, 720.0, -720.0):
+        cand = angle + 360.0 * (k + shift / 360.0)
+        if (best < lo - 1e-9 or best > hi + 1e-9) and lo - 1e-9 <= cand <= hi + 1e-9:
+            best = cand
+    return best
+
+
+def _turn_with_flag_one(angle: float, flag: int, flag_of, lo: float, hi: float) -> float:
+    """:func:`turn_with_flag` for one value."""
+    if math.isnan(angle):
+        return angle
+    base = (angle + 180.0) % 360.0 - 180.0
+    cands = [base + 360.0 * k for k in FLAG_TURNS.tolist() if int(flag_of(base + 360.0 * k)) == flag]
+    inside = [c for c in cands if lo - 1e-9 <= c <= hi + 1e-9]
+    return (inside or cands or [math.nan])[0]
 
 
 class ScaraSolver(Solver):
