@@ -164,6 +164,9 @@ class Controller:
         self._fline = np.zeros(0, np.int64)
         self._fmotion = np.zeros(0, np.int64)
         self._fkind: str | None = None
+        #: planned TCP poses of the future samples (CP paths, not blended) and the (Tool, Base) they are in
+        self._fpose: np.ndarray | None = None
+        self._fpose_frames: tuple | None = None
         self._ecp_of_motion: dict[int, np.ndarray | None] = {}
         self.last_run: MotionRun | None = None
         self._q_prev = self.q.copy()
@@ -393,14 +396,25 @@ class Controller:
             for a, b in zip(np.r_[0, cut], np.r_[cut, n]):
                 ticks = np.arange(self.tick + 1 + a, self.tick + 1 + b)
                 m = int(mot[a])
-                self.trace.append(ticks, int(lines[a]), q[a:b], self._pose_columns(q[a:b]),
+                self.trace.append(ticks, int(lines[a]), q[a:b], self._future_pose_columns(q, a, b),
                                   self._trace_context(m, self._ecp_of_motion.get(m)))
         self._q_prev = q[-2].copy() if n >= 2 else self.q.copy()
         self.q = q[-1].copy()
         self.tick += n
         self._fq, self._fline, self._fmotion = self._fq[n:], self._fline[n:], self._fmotion[n:]
+        if self._fpose is not None:
+            self._fpose = self._fpose[n:]
         if not len(self._fq):
             self._fkind = None
+
+    def _future_pose_columns(self, q, a: int, b: int):
+        """Pose columns of future samples a..b: from the planned TCP poses when the motion has them and the Tool
+        and Base are still those it was planned in (agrees with the FK of the joints within 1e-9), else FK."""
+        frames = self._fpose_frames
+        if (self._fpose is not None and frames is not None and np.array_equal(frames[0], self.tool_pose)
+                and np.array_equal(frames[1], self.base)):
+            return xyzuvw_from_pose(self._fpose[a:b])
+        return self._pose_columns(q[a:b])
 
     def advance(self, to_tick: int, line: int):
         """Play the started motion up to ``to_tick``, then hold the robot still up to it (recording samples)."""
@@ -481,6 +495,9 @@ class Controller:
             q = base_part + new_part
             n = total
         self._fq = np.asarray(q, dtype=np.float64).reshape(-1, self.robot.n)
+        keep_poses = self.trace is not None and not blend and traj.tcp is not None and len(traj.tcp) == n
+        self._fpose = traj.tcp if keep_poses else None
+        self._fpose_frames = (self.tool_pose.copy(), self.base.copy()) if keep_poses else None
         self._fline = np.full(n, int(line), np.int64)
         self._fmotion = np.full(n, index, np.int64)
         self._fkind = BLEND_KIND.get(command, "ptp")
@@ -529,6 +546,7 @@ class Controller:
     def _replace_future(self, run: MotionRun, tail):
         tail = np.asarray(tail, dtype=np.float64).reshape(-1, self.robot.n)
         self._fq = tail
+        self._fpose = None
         self._fline = np.full(len(tail), run.line, np.int64)
         self._fmotion = np.full(len(tail), run.index, np.int64)
         if not len(tail):

@@ -227,25 +227,23 @@ class SphericalWristSolver(Solver):
         reach = np.abs(cosarg) <= 1.0 + 1e-12
         acos = np.arccos(np.clip(cosarg, -1.0, 1.0))
         base = np.arctan2(Bc, A)
-        out = []
         d0, d1 = d[:, 0], d[:, 1]
         ang_d = np.arctan2(d1, d0)
         side = np.where(d0 >= 0, 1.0, -1.0)
-        for th3 in (base + acos, base - acos):
-            c3, s3 = np.cos(th3), np.sin(th3)
-            u1 = a[0] + b[0] * c3 - b[1] * s3
-            u2 = a[1] + b[0] * s3 + b[1] * c3
-            th2 = ang_d - np.arctan2(u2, u1)
-            c2, s2 = np.cos(th2), np.sin(th2)
-            e1 = a[0] * c2 - a[1] * s2
-            e2 = a[0] * s2 + a[1] * c2
-            cross = d0 * e2 - d1 * e1
-            above = cross * side >= 0
-            out.append((th2, th3, above))
+        # both elbow solutions at once, as rows 0 (base + acos) and 1 (base - acos) of (2, N) arrays
+        th3s = np.stack([base + acos, base - acos])
+        c3, s3 = np.cos(th3s), np.sin(th3s)
+        u1 = a[0] + b[0] * c3 - b[1] * s3
+        u2 = a[1] + b[0] * s3 + b[1] * c3
+        th2s = ang_d - np.arctan2(u2, u1)
+        c2, s2 = np.cos(th2s), np.sin(th2s)
+        e1 = a[0] * c2 - a[1] * s2
+        e2 = a[0] * s2 + a[1] * c2
+        above0 = (d0 * e2[0] - d1 * e1[0]) * side >= 0
         # pick, per sample, the solution whose elbow flag matches
-        want_above = elbow == "A"
-        th2 = np.where(out[0][2] == want_above, out[0][0], out[1][0])
-        th3 = np.where(out[0][2] == want_above, out[0][1], out[1][1])
+        first = above0 == (elbow == "A")
+        th2 = np.where(first, th2s[0], th2s[1])
+        th3 = np.where(first, th3s[0], th3s[1])
         q = np.stack([q1 * self.s1, th2 * self.s2, th3 * self.s3], axis=1)
         q[~reach] = np.nan
         return q

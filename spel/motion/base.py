@@ -105,6 +105,14 @@ class MotionRequest:
         return T if self.base is None else inv_pose(self.base) @ T
 
 
+def left_mul(M, T):
+    """``M @ T`` for one matrix M (4, 4) and poses T (n, 4, 4): one (4, 4) @ (4, 4n) product."""
+    if T.ndim == 2:
+        return M @ T
+    n = len(T)
+    return (M @ T.transpose(1, 0, 2).reshape(4, 4 * n)).reshape(4, n, 4).transpose(1, 0, 2)
+
+
 def right_mul(T, M):
     """``T @ M`` for poses T (..., 4, 4) and one matrix M (4, 4): one (4n, 4) @ (4, 4) product instead of n
     small ones (the same products; sums may round differently in the last bit)."""
@@ -135,6 +143,9 @@ class Trajectory:
     sense_alt: np.ndarray | None = None
     q_start: np.ndarray | None = None
     dt: float = 0.0
+    #: (N, 4, 4) TCP poses in base coordinates the samples were solved for (CP paths), or None: the trace takes
+    #: its pose columns from them instead of a forward kinematics of every sample
+    tcp: np.ndarray | None = None
 
     @property
     def ticks(self) -> int:
@@ -199,7 +210,7 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
 def finish(traj_q, q_start, robot, dt, cp, **kw) -> Trajectory:
     """Check a joint path and cut it at the first refusal (the per-sample arrays are cut alike)."""
     k, err = check_joint_path(robot, q_start, traj_q, dt, cp)
-    for key in ("path", "progress", "travel"):
+    for key in ("path", "progress", "travel", "tcp"):
         if kw.get(key) is not None:
             kw[key] = kw[key][:k]
     return Trajectory(q=traj_q[:k], error=err, kind="cp" if cp else "ptp", q_start=np.asarray(q_start), dt=dt, **kw)

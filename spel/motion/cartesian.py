@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import MotionError
 from ..kinematics.frames import inv_pose, make_pose, rotation_angle_deg, slerp
-from .base import MotionRequest, Trajectory, decel_distances, finish, sample_times
+from .base import MotionRequest, Trajectory, decel_distances, finish, left_mul, sample_times
 from .paths import CirclePath, LinePath
 from .profiles import Trapezoid
 
@@ -89,24 +89,24 @@ def plan_cp_path(req: MotionRequest, path, orient, angle: float) -> Trajectory:
     def joints_at(s, q_ref, last_is_target):
         p = path.at(s)
         F = make_pose(orient(s), p)
-        tcp = req.ecp @ inv_pose(F) if req.ecp is not None else F  # O_H_K = O_H_T (K_H_T)^-1
+        tcp = left_mul(req.ecp, inv_pose(F)) if req.ecp is not None else F  # O_H_K = O_H_T (K_H_T)^-1
         if last_is_target and len(tcp):
             tcp[-1] = end
         q, _ = req.robot.solver.solve(req.flange_from_tcp(tcp), q_ref, None, path=True)
-        return q, p
+        return q, p, tcp
 
     t = sample_times(prof.duration, req.dt)
     s = prof.pos(t) / total if total > 0 else np.ones_like(t)
     if len(s):
         s[-1] = 1.0
-    q, p = joints_at(s, req.q0, True)
+    q, p, tcp = joints_at(s, req.q0, True)
 
     def stop(k):
         x = decel_distances(prof, float(t[k]), req.dt)
         if len(x) == 0 or total <= 0:
             return np.zeros((0, req.robot.n))
-        qs, _ = joints_at(x / total, q[k], False)
+        qs, _, _ = joints_at(x / total, q[k], False)
         return qs
 
     return finish(q, req.q0, req.robot, req.dt, cp=True, duration=prof.duration, decel_start=prof.decel_start,
-                  length=length, path=p, progress=s.copy(), travel=s * length, stop=stop)
+                  length=length, path=p, progress=s.copy(), travel=s * length, stop=stop, tcp=tcp)

@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 
 @dataclass(frozen=True)
 class Trapezoid:
+    """(The derived times and peak are computed once per profile: ``cached_property`` on a frozen dataclass.)"""
+
     distance: float
     v: float
     a: float
@@ -23,21 +26,21 @@ class Trapezoid:
         if self.distance < 0 or self.v <= 0 or self.a <= 0 or self.d <= 0:
             raise ValueError(f"Expected distance >= 0 and positive v, a, d, got {self}")
 
-    @property
+    @cached_property
     def peak(self) -> float:
         """Highest speed reached: v, or the triangle's peak sqrt(2 L a d / (a + d))."""
         tri = math.sqrt(2.0 * self.distance * self.a * self.d / (self.a + self.d))
         return min(self.v, tri)
 
-    @property
+    @cached_property
     def t_acc(self) -> float:
         return self.peak / self.a
 
-    @property
+    @cached_property
     def t_dec(self) -> float:
         return self.peak / self.d
 
-    @property
+    @cached_property
     def t_cruise(self) -> float:
         vp = self.peak
         if vp <= 0:
@@ -45,13 +48,13 @@ class Trapezoid:
         cruise = self.distance - vp * vp / (2 * self.a) - vp * vp / (2 * self.d)
         return max(cruise, 0.0) / vp
 
-    @property
+    @cached_property
     def duration(self) -> float:
         if self.distance == 0:
             return 0.0
         return self.t_acc + self.t_cruise + self.t_dec
 
-    @property
+    @cached_property
     def decel_start(self) -> float:
         """Time at which deceleration begins (where a CP motion hands over to the next one)."""
         return self.t_acc + self.t_cruise
