@@ -20,7 +20,7 @@ def debug(args) -> int:
     from ..debugger.repl import Debugger
     from ..project import open_session
 
-    if args.dt <= 0 or args.dt > 1:
+    if not 0 < args.dt <= 1:  # also refuses nan
         print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
         return 2
 

@@ -12,8 +12,8 @@ def add_run_options(p):
     p.add_argument("--function", default="main", help="function to start (default main)")
     p.add_argument("--points", help="point file (.pts) to load")
     p.add_argument("--dt", type=float, default=0.001, help="sample period in seconds (default 0.001)")
-    p.add_argument("--max-time", type=float, default=3600.0, help="simulated time limit in s (default 3600)")
-    p.add_argument("--max-steps", type=float, default=10_000_000, help="statement limit (default 10 million)")
+    p.add_argument("--max-time", type=_limit, default=3600.0, help="simulated time limit in s (default 3600)")
+    p.add_argument("--max-steps", type=_limit, default=10_000_000, help="statement limit (default 10 million)")
     p.add_argument("--realtime", action="store_true", help="pace the simulated clock to wall time")
     p.add_argument("--input", action="append", default=[], metavar="BIT=VALUE", type=_input_spec,
                    help="set a standard input bit before the run (repeatable), e.g. --input 8=1")
@@ -32,6 +32,19 @@ def add_parser(sub):
     p.set_defaults(func=run)
 
 
+def _limit(text):
+    """A positive number (inf allowed: no limit); nan, zero and negative values are refused."""
+    import argparse
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: the limit must be greater than 0")
+    return value
+
+
 def _input_spec(text):
     from ..interp.commands import input_spec
 
@@ -44,7 +57,7 @@ def run(args) -> int:
     from ..tracetools.formats import NullSink, format_for, open_sink
     from ..tracetools.report import MotionReport
 
-    if args.dt <= 0 or args.dt > 1:
+    if not 0 < args.dt <= 1:  # also refuses nan
         print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
         return 2
     if args.trace:

@@ -64,7 +64,7 @@ def serve(args) -> int:
 
     logging.basicConfig(stream=sys.stderr, level=logging.DEBUG if args.verbose else logging.INFO,
                         format="spel serve: %(message)s")
-    if args.dt <= 0 or args.dt > 1:
+    if not 0 < args.dt <= 1:  # also refuses nan
         print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
         return 2
     if not 0 <= args.port <= 65535:

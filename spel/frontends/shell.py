@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import sys
+from pathlib import Path
 
 from ..errors import SpelError
 
@@ -35,7 +36,7 @@ def shell(args) -> int:
     from ..console import Console
     from ..points import read_pts
 
-    if args.dt <= 0 or args.dt > 1:
+    if not 0 < args.dt <= 1:  # also refuses nan
         print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
         return 2
     try:
@@ -45,9 +46,16 @@ def shell(args) -> int:
     except SpelError as e:
         print(e.format(), file=sys.stderr)
         return 1
+    if args.trace and not Path(args.trace).resolve().parent.is_dir():  # say so before the session, not after
+        print(f"spel: cannot write the trace {args.trace}: its folder does not exist", file=sys.stderr)
+        return 2
     status = CommandWindow(console, sys.stdin, sys.stdout, args.command).loop()
     if args.trace and console.ctl.trace is not None:
-        console.ctl.trace.write_csv(args.trace)
+        try:
+            console.ctl.trace.write_csv(args.trace)
+        except OSError as e:
+            print(f"spel: cannot write the trace {args.trace}: {e.strerror or e}", file=sys.stderr)
+            return 2
     return status
 
 

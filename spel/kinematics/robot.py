@@ -221,6 +221,16 @@ _CACHE: dict[str, RobotModel] = {}
 
 
 def load_robot(spec: str = "cx4") -> RobotModel:
+    """:func:`_load_robot`; a robot file the user wrote with wrong or missing data is error 3005, not a crash."""
+    try:
+        return _load_robot(spec)
+    except (KeyError, TypeError, ValueError, IndexError) as exc:
+        if spec in ROBOT_IDS:
+            raise  # our own robot files: a bug of ours
+        raise SpelError(3005, f"robot file {spec} is malformed: {type(exc).__name__} {exc}") from exc
+
+
+def _load_robot(spec: str = "cx4") -> RobotModel:
     """Load a robot by id (``cx4``, ``gx8``, ``ur5``), by TOML path, or from any URDF path.
 
     A bare URDF gets generic controller data: the URDF's joint limits and velocities, and an assumed
@@ -242,8 +252,9 @@ def load_robot(spec: str = "cx4") -> RobotModel:
     if toml_path is not None:
         try:
             data = tomllib.loads(toml_path.read_text(encoding="utf-8"))
-        except (OSError, tomllib.TOMLDecodeError) as exc:
-            raise SpelError(3005, f"cannot read robot file {toml_path}: {exc}") from exc
+        except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+            why = getattr(exc, "strerror", None) or exc
+            raise SpelError(3005, f"cannot read robot file {toml_path}: {why}") from exc
         urdf = _resolve_urdf(data["urdf"], toml_path.parent)
     else:
         data, urdf = {}, path.resolve()

@@ -275,7 +275,8 @@ def read_trace(path, fmt: str | None = None) -> Trace:
     """Read a trace of any format (told by ``fmt``, else the extension, else the CSV header)."""
     path = Path(path)
     if not path.is_file():
-        raise SpelError(3005, f"cannot read the trace {path}: no such file")
+        why = "it is a folder, not a file" if path.is_dir() else "no such file"
+        raise SpelError(3005, f"cannot read the trace {path}: {why}")
     kind = fmt or EXTENSIONS.get(path.suffix.lower()) or "csv"
     try:
         if kind == "npz":

@@ -1,0 +1,194 @@
+"""Robustness (issue 9): bad files, bad bytes and interruptions give SPEL+ errors and leave complete output.
+
+Every front end is called in-process through ``spel.cli.main`` (exit 1 for a SPEL+ error, 2 for bad command-line
+use, never 3, the "bug of ours" code) with missing files, folders instead of files and malformed data. Traces
+written when a run fails or is interrupted hold every sample up to the stop, once each, in every format.
+"""
+from __future__ import annotations
+
+import os
+import re
+import signal
+import threading
+
+import numpy as np
+import pytest
+
+from helpers import run_source
+from spel import cli
+from spel.errors import SpelError
+from spel.points import parse_pts
+from spel.syntax.parser import parse_text
+from spel.syntax.preprocess import decode_source
+from spel.tracetools.formats import read_trace
+
+MOVES = ("Function main\n  Motor On\n  Go XY(300, 0, 300, 0, 0, 180)\n  Move XY(300, 100, 300, 0, 0, 180)\n"
+         "  Wait 60\n  Print 1 / 0\nFend\n")
+
+
+def spel(capsys, *argv):
+    try:
+        rc = cli.main([str(a) for a in argv])
+    except SystemExit as e:  # argparse refuses the command line
+        rc = e.code
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def write(path, text, mode="w"):
+    if mode == "wb":
+        path.write_bytes(text)
+    else:
+        path.write_text(text)
+    return path
+
+
+# ---- traces are complete on a runtime error, in every format ------------------------------------------------
+@pytest.mark.parametrize("name, fmt", [("t.csv", None), ("t.npz", None), ("t.json", None), ("e.csv", "epson")])
+def test_trace_holds_every_sample_up_to_the_runtime_error(tmp_path, capsys, name, fmt):
+    prg = write(tmp_path / "m.prg", MOVES)
+    out = tmp_path / name
+    args = ["run", prg, "--trace", out] + (["--trace-format", fmt] if fmt else [])
+    rc, _, err = spel(capsys, *args)
+    assert rc == 1 and "m.prg:6:" in err and "error 2242" in err
+    # the same run in memory: Go and Move, then 60 s of Wait = 60000 held samples (more than one stream chunk)
+    _, ctl, _ = _run_until_error(MOVES)
+    n = len(ctl.trace)
+    trace = read_trace(out, fmt)
+    assert len(trace) == n and f"({n} samples)" in err
+    t = trace["t"]
+    assert np.allclose(np.diff(t), 0.001, atol=1e-9)          # every sample once, in order
+    assert t[-1] == pytest.approx((n - 1) * 0.001)
+    assert t[-1] > 60.0                                          # the Wait is in it
+    # the robot stands at the Move's target until the error (reference: the last sample is the target)
+    assert trace["x"][-1] == pytest.approx(300, abs=1e-3) and trace["y"][-1] == pytest.approx(100, abs=1e-3)
+    assert trace["z"][-1] == pytest.approx(300, abs=1e-3)
+    assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")] == []
+
+
+def _run_until_error(src):
+    from spel.controller import Controller
+    from spel.interp.interpreter import Interpreter
+    from spel.interp.program import Program
+    from spel.kinematics.robot import load_robot
+    import io
+
+    ctl = Controller(load_robot("cx4"), dt=0.001)
+    interp = Interpreter(Program.build([parse_text(src, "m.prg")]), ctl, out=io.StringIO())
+    with pytest.raises(SpelError):
+        interp.run("main")
+    return None, ctl, interp
+
+
+def test_an_error_in_the_middle_of_a_motion_keeps_the_samples_before_it(tmp_path, capsys):
+    # a Move straight through the column under the shoulder cannot be followed: it stops where it fails
+    src = "Function main\n  Motor On\n  Go XY(300, 0, 300, 0, 0, 180)\n  Move XY(-300, 0, 300, 0, 0, 180)\nFend\n"
+    prg = write(tmp_path / "m.prg", src)
+    rc, _, err = spel(capsys, "run", prg, "--trace", tmp_path / "t.csv")
+    assert rc == 1 and "m.prg:4:" in err
+    m = re.search(r"\((\d+) samples\)", err)
+    trace = read_trace(tmp_path / "t.csv")
+    assert len(trace) == int(m.group(1)) > 0
+    assert np.allclose(np.diff(trace["t"]), 0.001, atol=1e-9)
+    assert (trace["line"][-1], trace["x"][-1] < 300 - 1) == (4, True)   # it got some way along the Move
+
+
+# ---- Ctrl+C: the program stops, then the trace closes, complete ---------------------------------------------
+def test_sigint_stops_the_run_and_leaves_a_complete_trace(tmp_path, capsys, monkeypatch):
+    from spel import trace as trace_mod
+
+    src = ("Function main\n  Motor On\n  Do\n    Go XY(300, 0, 300, 0, 0, 180)\n"
+           "    Go XY(300, 100, 300, 0, 0, 180)\n  Loop\nFend\n")
+    prg = write(tmp_path / "loop.prg", src)
+    original = trace_mod.TraceRecorder.append
+    sent = []
+
+    def append(self, *a, **k):
+        original(self, *a, **k)
+        if not sent and len(self) > 120_000 and threading.current_thread() is not threading.main_thread():
+            sent.append(True)
+            os.kill(os.getpid(), signal.SIGINT)   # as Ctrl+C: the main thread gets KeyboardInterrupt
+
+    monkeypatch.setattr(trace_mod.TraceRecorder, "append", append)
+    rc, _, err = spel(capsys, "run", prg, "--trace", tmp_path / "t.csv")
+    assert sent and rc == 130 and "interrupted" in err
+    n = int(re.search(r"\((\d+) samples\)", err).group(1))
+    trace = read_trace(tmp_path / "t.csv")
+    assert len(trace) == n > 120_000
+    assert np.allclose(np.diff(trace["t"]), 0.001, atol=1e-9)   # no chunk twice, none missing
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["loop.prg", "t.csv"]
+
+
+# ---- front ends: missing files, folders, unwritable places ----------------------------------------------------
+def _cases(tmp):
+    (tmp / "adir").mkdir()
+    write(tmp / "ok.prg", "Function main\n  Print 1\nFend\n")
+    write(tmp / "bad.csv", "garbage\n1,2\n")
+    write(tmp / "bin.npz", b"\x00\xff\xfe junk", "wb")
+    write(tmp / "r.toml", "a = 1\n")
+    write(tmp / "bin.toml", b"\xff\xfe\x00", "wb")
+    write(tmp / "bad.pts", "Point0 {\n  nNumber=1\n  rX=1e999\n}\n")
+    return [
+        (["run", "nofile.prg"], 1, "3005"), (["run", "adir"], 1, "3005"),
+        (["check", "nofile.prg"], 1, "3005"), (["check", "adir"], 1, "3005"),
+        (["debug", "nofile.prg", "-c", "quit"], 1, "3005"), (["debug", "adir", "-c", "quit"], 1, "3005"),
+        (["run", "ok.prg", "--points", "nofile.pts"], 1, "7003"), (["run", "ok.prg", "--points", "adir"], 1, "7003"),
+        (["run", "ok.prg", "--points", "bad.pts"], 1, "bad.pts:3:"),
+        (["run", "ok.prg", "--robot", "nofile.toml"], 1, "3005"), (["run", "ok.prg", "--robot", "r.toml"], 1, "3005"),
+        (["run", "ok.prg", "--robot", "bin.toml"], 1, "3005"), (["run", "ok.prg", "--robot", "adir"], 1, "2201"),
+        (["run", "ok.prg", "--trace", "nodir/t.csv"], 2, "cannot write the trace"),
+        (["run", "ok.prg", "--trace", "adir"], 2, "format"),
+        (["run", "ok.prg", "--trace", "adir/x"], 2, "format"),
+        (["run", "ok.prg", "--report-json", "nodir/r.json"], 2, "cannot write the report"),
+        (["run", "ok.prg", "--dt", "nan"], 2, "--dt"), (["run", "ok.prg", "--max-time", "nan"], 2, "max-time"),
+        (["run", "ok.prg", "--max-steps", "-5"], 2, "max-steps"),
+        (["shell", "--points", "nofile.pts", "-c", "Print 1"], 1, "7003"),
+        (["shell", "--trace", "nodir/t.csv", "-c", "Print 1"], 2, "cannot write the trace"),
+        (["serve", "--project", "nofile.prg", "--port", "0"], 1, "3005"),
+        (["serve", "--project", "adir", "--port", "0"], 1, "3005"),
+        (["diff", "nofile.csv", "bad.csv"], 2, "3005"), (["diff", "adir", "adir"], 2, "folder"),
+        (["diff", "bad.csv", "bad.csv"], 2, "7010"), (["convert", "bin.npz", "o.csv"], 2, "7010"),
+        (["convert", "bad.csv", "nodir/o.json"], 2, "7010"),
+        (["plot", "nofile.csv", "-o", "x.png"], 2, "3005"), (["plot", "bad.csv", "-o", "x.png"], 2, "7010"),
+    ]
+
+
+def test_front_ends_refuse_bad_files_with_a_message(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr("sys.stdin", open(os.devnull))
+    for argv, want_rc, want_text in _cases(tmp_path):
+        rc, out, err = spel(capsys, *argv)
+        assert (rc, want_text in out + err) == (want_rc, True), (argv, rc, out, err)
+        assert "Traceback" not in err and "internal error" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["adir", "bad.csv", "bad.pts", "bin.npz", "bin.toml",
+                                                          "ok.prg", "r.toml"]   # nothing half-written
+
+
+# ---- bytes: NUL and invalid UTF-8 anywhere --------------------------------------------------------------------
+def test_invalid_utf8_is_decoded_never_fatal():
+    src = decode_source(b'Function main\n  Print "caf\xe9"\n  \' \xff\xfe\x80 junk in a comment\nFend\n')
+    assert run_source(src)[0] == "caf\u00e9\n"      # Latin-1 / cp1252 byte e9 is e-acute
+
+
+@pytest.mark.parametrize("data, line, col", [
+    (b"Function main\n  Print 1 \x00\nFend\n", 2, 11),
+    (b"Function ma\x00in\nFend\n", 1, 12),
+    (b"\x00", 1, 1),
+])
+def test_nul_outside_strings_and_comments_is_a_syntax_error_at_its_place(data, line, col):
+    with pytest.raises(SpelError) as ei:
+        parse_text(decode_source(data), "n.prg")
+    assert (ei.value.number, ei.value.span.line, ei.value.span.col) == (3000, line, col)
+
+
+def test_nul_in_a_comment_is_ignored():
+    assert run_source(decode_source(b"Function main\n  ' a \x00 b\n  Print 2\nFend\n"))[0] == "2\n"
+
+
+@pytest.mark.parametrize("field, line", [("rX=abc", 3), ("rY=inf", 3), ("nNumber=1e999", 2), ("nLocal=1.5", 3)])
+def test_malformed_pts_names_the_line_of_the_field(field, line):
+    lines = ["Point0 {", "  nNumber=1", "  " + field, "}"] if not field.startswith("nNumber") else \
+        ["Point0 {", "  " + field, "}"]
+    with pytest.raises(SpelError) as ei:
+        parse_pts("\n".join(lines) + "\n", "p.pts")
+    assert (ei.value.number, ei.value.span.line) == (7003, line)
