@@ -212,3 +212,17 @@ def test_one_pose_in_floats_equals_the_batch_block(flags):
     assert np.isnan(block[10:15]).any(axis=1).all()  # the cases are exercised
     q, ok = s.solve(T[0:1], q0, config)  # and solve() takes that path for one pose
     assert np.abs(np.nan_to_num(q[0] - block[0])).max() < TOL
+
+
+def test_unwrap_shortcut_equals_numpy_unwrap():
+    """Without a step of 180 deg the path is returned as it is; with one, or with NaN, np.unwrap decides."""
+    smooth = np.cumsum(np.full((20, 2), 7.0), axis=0)
+    wrapped = smooth.copy()
+    wrapped[10:, 0] -= 360.0
+    with_nan = smooth.copy()
+    with_nan[5, 1] = np.nan
+    for path in (smooth, wrapped, with_nan):
+        ref = np.unwrap(np.r_[[[1.0, 2.0]], path], period=360.0, axis=0)[1:]
+        got = unwrap_path(path, np.array([1.0, 2.0]))
+        assert np.array_equal(got, ref, equal_nan=True)
+    assert np.array_equal(unwrap_path(wrapped, np.array([1.0, 2.0]))[:, 0], smooth[:, 0])

@@ -176,6 +176,13 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     n = len(q)
     if n == 0:
         return 0, None
+    lo, hi = robot.range[:, 0] - 1e-7, robot.range[:, 1] + 1e-7  # robot.out_of_range's tolerance
+    if (q >= lo).all() and (q <= hi).all():  # the common case in few operations (NaN fails these tests)
+        if not cp:
+            return n, None
+        limit = np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9)
+        if (np.abs(np.diff(q, axis=0, prepend=np.asarray(q_start)[None, :])) <= limit).all():
+            return n, None
     bad_nan = np.isnan(q).any(axis=1)
     bad_rng = robot.out_of_range(q).any(axis=1) & ~bad_nan  # NaN compares False: no nan_to_num needed
     prev = np.vstack([q_start[None, :], q[:-1]])
