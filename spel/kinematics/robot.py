@@ -77,9 +77,9 @@ class RobotModel:
     def fk_batch(self, q) -> np.ndarray:
         """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units (vectorised numpy).
 
-        The rotation R and translation p (m) of the running product are kept apart (cheaper than 4x4 products);
-        a joint about a principal axis (every joint of the shipped robots) turns two columns of R in place
-        instead of multiplying by a Rodrigues matrix."""
+        The rotation R and translation p (m) of the running product are kept apart (cheaper than 4x4 products),
+        R as its three columns over all samples; a joint about a principal axis (every joint of the shipped
+        robots) turns two columns instead of multiplying by a Rodrigues matrix."""
         q = np.asarray(q, dtype=np.float64)
         from .ik import CHUNK
 
@@ -88,32 +88,38 @@ class RobotModel:
         q_si = units.joints_to_si(q, self.prismatic)
         shape = q.shape[:-1]
         m = int(np.prod(shape))
-        R = np.empty((m, 3, 3))
-        R[...] = np.eye(3)
-        p = np.zeros((m, 3))
-        q_si = q_si.reshape(m, self.n)
-        for i, (Mr, Mt, ident) in enumerate(self._placements):  # R @ M of every sample: one (3m, 3) @ (3, 3)
-            p += (R.reshape(3 * m, 3) @ Mt).reshape(m, 3)
+        q_si = q_si.reshape(m, self.n).T  # (n, m)
+        # the running rotation by columns: C[j] is column j of R for every sample, (3, m) rows contiguous
+        C = np.zeros((3, 3, m))
+        for j in range(3):
+            C[j, j] = 1.0
+        p = np.zeros((3, m))  # translation (m)
+        for i, (Mr, Mt, ident) in enumerate(self._placements):
+            for j in np.flatnonzero(Mt):
+                p += C[j] * Mt[j]
             if not ident:
-                R = (R.reshape(3 * m, 3) @ Mr).reshape(m, 3, 3)
+                C = _times_matrix(C, Mr)
             if self.prismatic[i]:
-                p += (R.reshape(3 * m, 3) @ self.chain.axes[i]).reshape(m, 3) * q_si[:, i, None]
+                p += sum(C[j] * self.chain.axes[i][j] for j in range(3)) * q_si[i]
                 continue
             axis = self._principal[i]
             if axis is None:
-                R = R @ rot_from_axis_angle(self.chain.axes[i], q_si[:, i])
+                Rj = rot_from_axis_angle(self.chain.axes[i], q_si[i])  # (m, 3, 3)
+                C = np.stack([sum(C[k] * Rj[:, k, j] for k in range(3)) for j in range(3)])
                 continue
             k, sign = axis
             a, b = (k + 1) % 3, (k + 2) % 3
-            c = np.cos(q_si[:, i])[:, None]
-            s = np.sin(q_si[:, i])[:, None] * sign
-            ca, cb = R[:, :, a].copy(), R[:, :, b].copy()
-            R[:, :, a] = c * ca + s * cb
-            R[:, :, b] = c * cb - s * ca
+            c = np.cos(q_si[i])
+            sn = np.sin(q_si[i]) * sign
+            ca, cb = C[a], C[b]
+            C[a], C[b] = c * ca + sn * cb, c * cb - sn * ca
         tip = self.chain.tip
+        for j in np.flatnonzero(tip[:3, 3]):
+            p += C[j] * tip[j, 3]
+        C = _times_matrix(C, tip[:3, :3])
         T = np.zeros((m, 4, 4))
-        T[:, :3, :3] = (R.reshape(3 * m, 3) @ tip[:3, :3]).reshape(m, 3, 3)
-        T[:, :3, 3] = (p + (R.reshape(3 * m, 3) @ tip[:3, 3]).reshape(m, 3)) * units.MM_PER_M
+        T[:, :3, :3] = C.transpose(2, 1, 0)
+        T[:, :3, 3] = p.T * units.MM_PER_M
         T[:, 3, 3] = 1.0
         return T.reshape(shape + (4, 4))
 
@@ -166,6 +172,14 @@ class RobotModel:
         from .ik import make_solver
 
         return make_solver(self)
+
+
+def _times_matrix(C, M):
+    """Columns (3, 3, m) of R @ M for every sample, given the columns C of R and one 3x3 matrix M."""
+    if np.array_equal(M, np.eye(3)):
+        return C
+    return np.stack([sum(C[k] * M[k, j] for k in range(3) if M[k, j] != 0.0) + np.zeros_like(C[0])
+                     for j in range(3)])
 
 
 def _resolve_urdf(spec: str, base: Path) -> Path:
