@@ -219,3 +219,9 @@ def test_declared_dll_function_is_3006_naming_it():
         run_source('Declare AddInts, "math.dll", "Add", (a As Long, b As Long) As Long\n'
                    "Function main\n  Long r\n  r = AddInts(1, 2)\nFend\n")
     assert ei.value.number == 3006 and "AddInts" in ei.value.message and "math.dll" in ei.value.message
+
+
+def test_an_empty_endless_loop_meets_the_step_limit():
+    with pytest.raises(SpelError) as ei:
+        run_source("Function main\n  Do\n  Loop\nFend\n", max_steps=1000)
+    assert ei.value.number == 2280 and "step limit" in ei.value.message

@@ -263,3 +263,10 @@ def test_timers_and_time():
     out, _, _ = run("Function main\n Wait 1.5\n TmReset 2\n Wait 0.25\n Print Tmr(2), \" \", Tmr(0)\n"
                     " Wait 3600\n Print Time$\nFend\n")
     assert out == ["0.25 1.75", "01:00:01"]
+
+
+def test_tmout_makes_a_plain_wait_cond_fail_with_2280():
+    src = ("Function main\n  OnErr GoTo h\n  Xqt 2, idle\n  TMOut 0.5\n  Wait Sw(1) = On\n  Exit Function\nh:\n"
+           "  Print Err, \" \", Tmr(0)\nFend\nFunction idle\n  Wait 2\nFend\n")
+    out, _, _ = run(src)
+    assert out == ["2280 0.5"]

@@ -186,10 +186,27 @@ def wait_statement(interp, frame, stmt: A.Wait):
     timeout = NEVER
     if len(args) > 1:
         timeout = int(round(_num(interp.eval(args[1], frame)) / interp.dt))
+    elif getattr(interp, "tmout", 0) > 0:  # TMOut t: a plain Wait cond fails with 2280 after t seconds
+        timeout = int(round(interp.tmout / interp.dt))
     ok = interp.sched.wait_until(lambda: V.truth(interp.eval(cond, frame)), timeout)
     interp.task.timed_out = not ok
     if not ok and len(args) == 1:
         raise SpelRuntimeError(2280)
+
+
+@command("tmout")
+def _tmout(interp, frame, stmt):
+    """``TMOut t``: the time a ``Wait cond`` without its own timeout may wait before error 2280 (0: forever)."""
+    (t,) = _values(interp, frame, stmt, 1, 1)
+    t = _num(t, "TMOut time")
+    if not 0 <= t <= 2147483:
+        raise SpelRuntimeError(2266, f"TMOut {t:g}: time out of range (0-2147483 s)")
+    interp.tmout = t
+
+
+@command("cls")
+def _cls(interp, frame, stmt):
+    """``Cls`` clears the Run window: a no-op for the emulator's stdout (documented stub)."""
 
 
 def _is_time(interp, expr, frame) -> bool:

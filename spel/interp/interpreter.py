@@ -361,8 +361,17 @@ class Interpreter:
                 self.run_block(stmt.body, frame)
                 if not test(stmt.post):
                     break
+                self._loop_step(frame)
         except ExitDo:
             pass
+
+    def _loop_step(self, frame):
+        """One loop iteration counts as a statement (an empty ``Do ... Loop`` still meets the step limit)."""
+        self.steps += 1
+        if self.steps > self.max_steps:
+            raise SpelRuntimeError(2280, f"step limit reached ({self.max_steps:g} statements)")
+        if frame.task.quit:
+            raise TaskQuit()
 
     def exec_select(self, stmt: A.Select, frame):
         value = self.eval(stmt.expr, frame)
