@@ -270,3 +270,22 @@ def test_tmout_makes_a_plain_wait_cond_fail_with_2280():
            "  Print Err, \" \", Tmr(0)\nFend\nFunction idle\n  Wait 2\nFend\n")
     out, _, _ = run(src)
     assert out == ["2280 0.5"]
+
+
+def test_io_labels_name_bits():
+    from io import StringIO
+
+    from spel.controller import Controller
+    from spel.interp.interpreter import Interpreter
+    from spel.interp.program import Program
+    from spel.kinematics.robot import load_robot
+    from spel.syntax.parser import parse_text
+
+    prog = Program.build([parse_text("Function main\n  On gripper\n  Print Oport(gripper), Sw(partIn)\nFend\n")])
+    ctl = Controller(load_robot("cx4"))
+    ctl.inputs[8] = 1
+    out = StringIO()
+    interp = Interpreter(prog, ctl, out=out)
+    interp.io_labels.update({"gripper": 12, "partin": 8})
+    interp.run()
+    assert out.getvalue() == "11\n" and ctl.outputs[12] == 1

@@ -123,6 +123,7 @@ class Interpreter:
         self.pallets: dict[int, tuple] = {}  # Pallet n -> (corners, columns, rows, outside)
         self.files: dict[int, object] = {}  # WOpen/ROpen ... As #n -> open file
         self.timers: dict[int, int] = {}  # TmReset n -> tick
+        self.io_labels: dict[str, int] = {}  # I/O label (lower case) -> bit or port number
         from . import robot_commands  # noqa: F401 - registers the robot commands
         from .builtins import FUNCTIONS
         from .commands import COMMANDS
@@ -725,6 +726,9 @@ class Interpreter:
         fn = self.program.functions.get(key)
         if fn is not None:
             return self.call_function(fn, [], frame, e.span)
+        bit = self.io_labels.get(key)
+        if bit is not None:  # an I/O label: the number of its bit or port
+            return bit
         self._not_declared_dll(e.name)
         raise SpelRuntimeError(3004, f"{e.name} is not declared (variable, point label or function)")
 
