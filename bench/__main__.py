@@ -126,7 +126,7 @@ def bench_interpreter(n: int) -> float:
     from spel.console import Console
 
     c = Console(record=False)
-    src = f"Integer i; Real x\nFor i = 1 To {n}\n  x = x + i * 2\n  If x > 1000000 Then x = 0\nNext i\n"
+    src = f"Long i; Real x\nFor i = 1 To {n}\n  x = x + i * 2\n  If x > 1000000 Then x = 0\nNext i\n"
     steps0 = c.interp.steps
     t0 = time.perf_counter()
     c.execute(src)
@@ -240,8 +240,11 @@ def main(argv=None) -> int:
     rss, sim = bench_memory(5 if tiny else 330)
     row(f"peak RSS, {sim:.0f} s program with .npz trace (MB)", f"{rss:.0f}", "< 400")
     if not tiny:
+        load = os.getloadavg()[0]
         lines = ["# Benchmark results", "", f"Measured by `python -m bench` on {time.strftime('%Y-%m-%d')}, "
-                 f"{os.cpu_count()} cores, Python {sys.version.split()[0]}; every number from one run.", "",
+                 f"{os.cpu_count()} cores (load average {load:.1f} at the end: other work shares them), Python "
+                 f"{sys.version.split()[0]}; timed rates are the best of {best} runs of this one invocation. "
+                 "Before/after comparisons per CPU second: bench/NOTES.md.", "",
                  "| benchmark | measured | target |", "| --- | --- | --- |"]
         lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
         Path(args.out).write_text("\n".join(lines) + "\n")
