@@ -55,7 +55,13 @@ JUNK = [b"\x00", b"\xff\xfe", b"\xc3\x28", b'"', b"(", b")", b"!", b"'", b"#", b
 
 @st.composite
 def mutated_program(draw) -> bytes:
-    lines = draw(st.sampled_from(SEEDS)).split(b"\n")
+    return draw(mutated_lines(draw(st.sampled_from(SEEDS)).split(b"\n")))
+
+
+@st.composite
+def mutated_lines(draw, lines: list[bytes]) -> bytes:
+    """1-4 mutations of ``lines`` (delete, duplicate, swap, cut, junk bytes, a stray quote or parenthesis)."""
+    lines = list(lines)
     for _ in range(draw(st.integers(1, 4))):
         if not lines:
             lines = [b""]

@@ -205,3 +205,16 @@ def test_include_depth_and_cycles(tmp_path):
         parse_file(tmp_path / "deep.prg")
     # m.prg includes d0 (depth 1) ... d15 would be the 17th file: refused at d14.inc's #include line
     assert ei.value.number == 3000 and "16" in ei.value.message and ei.value.span.file.endswith("d14.inc")
+
+
+def test_builtin_arguments_found_by_the_fuzzer():
+    # String$ with a code outside 0-255 was a Python ValueError; LShift by a negative count too
+    assert error_of(body('  String s$\n  s$ = String$(3, -1)')).number == 2264
+    assert error_of(body("  Print LShift(1, -1)")).number == 2264
+    assert error_of(body("  Print RShift(1, 32)")).number == 2264
+    out, _, _ = run_source(body('  Print LShift(1, 31), " ", RShift(256, 4), " ", String$(3, 65)'))
+    assert out.strip() == "2147483648 16 AAA"
+    # Space$/String$ longer than 255 are 2370 before a gigabyte string is built
+    assert error_of(body("  Print Space$(1E+9)")).number == 2370
+    assert error_of(body('  Print String$(256, "x")')).number == 2370
+    assert run_source(body('  Print Len(Space$(255))'))[0].strip() == "255"

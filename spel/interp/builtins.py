@@ -167,12 +167,20 @@ def _r2d(interp, x):
 
 @values_fn("lshift", n=(2, 2))
 def _lshift(interp, x, b):
-    return (int(num(x)) << int(num(b))) & 0xFFFFFFFF
+    return (int(num(x)) << _shift_bits(b)) & 0xFFFFFFFF
+
+
+def _shift_bits(b) -> int:
+    """The bit count of LShift/RShift: 0-31 (a 32-bit controller word); else 2264."""
+    bits = int(num(b))
+    if not 0 <= bits <= 31:
+        raise SpelRuntimeError(2264, f"shift count {bits} out of range (0-31)")
+    return bits
 
 
 @values_fn("rshift", n=(2, 2))
 def _rshift(interp, x, b):
-    return (int(num(x)) & 0xFFFFFFFF) >> int(num(b))
+    return (int(num(x)) & 0xFFFFFFFF) >> _shift_bits(b)
 
 
 @values_fn("maxval", "max", n=(2, 2))
@@ -244,13 +252,27 @@ def _rtrim(interp, s):
 
 @values_fn("space$", n=(1, 1))
 def _space(interp, k):
-    return " " * max(int(num(k)), 0)
+    return " " * _string_count(k)
+
+
+def _string_count(k) -> int:
+    """A result length for Space$/String$: at most 255 characters (2370), checked before building it."""
+    k = max(int(num(k)), 0)
+    if k > V.MAX_STRING:
+        raise SpelRuntimeError(2370, f"String longer than {V.MAX_STRING} characters ({k})")
+    return k
 
 
 @values_fn("string$", n=(2, 2))
 def _string(interp, k, c):
-    ch = chr(int(num(c))) if not isinstance(c, str) else c[:1]
-    return ch * max(int(num(k)), 0)
+    if isinstance(c, str):
+        ch = c[:1]
+    else:
+        code = int(num(c))
+        if not 0 <= code <= 255:
+            raise SpelRuntimeError(2264, f"String$: character code {code} out of range 0-255")
+        ch = chr(code)
+    return ch * _string_count(k)
 
 
 @values_fn("instr", n=(2, 3))
