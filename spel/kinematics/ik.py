@@ -219,29 +219,25 @@ class SphericalWristSolver(Solver):
         sgn = 1.0 if hand == "R" else -1.0
         q1 = np.where(r < SHOULDER_EPS, q1_ref, np.arctan2(-sgn * wx, sgn * wy))
         rho = sgn * r
-        d = np.stack([rho - self.O2[0], wz - self.O2[1]], axis=1)
+        d0, d1 = rho - self.O2[0], wz - self.O2[1]
         a, b = self.a, self.b
-        A = a @ b
-        Bc = a[1] * b[0] - a[0] * b[1]
-        K = np.hypot(A, Bc)
-        C = (np.einsum("ij,ij->i", d, d) - a @ a - b @ b) / 2.0
+        A, Bc, K, base, _ = self._arm_consts
+        aa, bb = self._arm_norms
+        C = ((d0 * d0 + d1 * d1) - aa - bb) / 2.0
         cosarg = C / K
         reach = np.abs(cosarg) <= 1.0 + 1e-12
         acos = np.arccos(np.clip(cosarg, -1.0, 1.0))
-        base = np.arctan2(Bc, A)
-        d0, d1 = d[:, 0], d[:, 1]
         ang_d = np.arctan2(d1, d0)
-        side = np.where(d0 >= 0, 1.0, -1.0)
         # both elbow solutions at once, as rows 0 (base + acos) and 1 (base - acos) of (2, N) arrays
         th3s = np.stack([base + acos, base - acos])
         c3, s3 = np.cos(th3s), np.sin(th3s)
         u1 = a[0] + b[0] * c3 - b[1] * s3
         u2 = a[1] + b[0] * s3 + b[1] * c3
         th2s = ang_d - np.arctan2(u2, u1)
-        c2, s2 = np.cos(th2s), np.sin(th2s)
-        e1 = a[0] * c2 - a[1] * s2
-        e2 = a[0] * s2 + a[1] * c2
-        above0 = (d0 * e2[0] - d1 * e1[0]) * side >= 0
+        # elbow of solution 0: the side of the shoulder-wrist line its elbow is on (seen from the front)
+        c2, s2 = np.cos(th2s[0]), np.sin(th2s[0])
+        cross = d0 * (a[0] * s2 + a[1] * c2) - d1 * (a[0] * c2 - a[1] * s2)
+        above0 = np.where(d0 >= 0, cross, -cross) >= 0
         # pick, per sample, the solution whose elbow flag matches
         first = above0 == (elbow == "A")
         th2 = np.where(first, th2s[0], th2s[1])
@@ -403,6 +399,11 @@ class SphericalWristSolver(Solver):
         return self._lists()["arm"]
 
     @property
+    def _arm_norms(self):
+        """(a.a, b.b) as numpy computes them (``a @ a``), for ``_arm``."""
+        return self._lists()["norms"]
+
+    @property
     def _R0tB_list(self):
         return self._lists()["C"]
 
@@ -419,7 +420,8 @@ class SphericalWristSolver(Solver):
             Bc = float(a[1] * b[0] - a[0] * b[1])
             out = self.__dict__["_const_lists"] = {
                 "v": self.v_flange.tolist(), "a": a.tolist(), "b": b.tolist(), "C": self._R0tB.tolist(),
-                "B": self.B.tolist(), "arm": (A, Bc, math.hypot(A, Bc), math.atan2(Bc, A), float(a @ a + b @ b))}
+                "B": self.B.tolist(), "arm": (A, Bc, math.hypot(A, Bc), math.atan2(Bc, A), float(a @ a + b @ b)),
+                "norms": (a @ a, b @ b)}
         return out
 
 

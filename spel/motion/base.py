@@ -96,7 +96,10 @@ class MotionRequest:
 
     def flange_from_tcp(self, T):
         """Tool 0 poses (robot frame) for TCP poses in base coordinates."""
-        F = right_mul(np.asarray(T, dtype=np.float64), inv_pose(self.tool))
+        inv_tool = self.__dict__.get("_inv_tool")
+        if inv_tool is None:
+            inv_tool = self.__dict__["_inv_tool"] = inv_pose(self.tool)
+        F = right_mul(np.asarray(T, dtype=np.float64), inv_tool)
         return F if self.base is None else self.base @ F
 
     def tcp_from_joints(self, q):
