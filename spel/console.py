@@ -11,7 +11,8 @@ import io
 import threading
 
 from .controller import Controller
-from .errors import Span
+from .errors import Span, SpelRuntimeError
+from .interp.control import ExitDo, ExitFor, ExitFunction, GotoSignal, ReturnSignal
 from .interp.interpreter import Frame, Interpreter
 from .interp.program import Program
 from .kinematics.robot import load_robot
@@ -49,6 +50,20 @@ class Console:
                         self.frame.locals[v.name.lower()] = self.interp._new_var(s.type, v, self.frame)
             try:
                 self.interp.run_block(stmts, self.frame)
+            except ExitFunction:
+                pass  # the typed line is the command function: Exit Function ends it
+            except (ExitFor, ExitDo, ReturnSignal, GotoSignal) as e:
+                raise _stray(e) from None
             finally:
                 self.ctl.advance(sched.tick, self.frame.line)
             return self.out.getvalue()[start:]
+
+
+def _stray(signal) -> SpelRuntimeError:
+    """The error for control flow that leaves a typed line: no loop, GoSub or label around it."""
+    if isinstance(signal, ReturnSignal):
+        return SpelRuntimeError(2383, "Return without GoSub")
+    if isinstance(signal, GotoSignal):
+        return SpelRuntimeError(3108, f"GoTo {signal.label}: the label is not defined")
+    loop = "For" if isinstance(signal, ExitFor) else "Do"
+    return SpelRuntimeError(3001, f"Exit {loop} outside a {loop} loop")

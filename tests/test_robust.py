@@ -192,3 +192,35 @@ def test_malformed_pts_names_the_line_of_the_field(field, line):
     with pytest.raises(SpelError) as ei:
         parse_pts("\n".join(lines) + "\n", "p.pts")
     assert (ei.value.number, ei.value.span.line) == (7003, line)
+
+
+# ---- control flow that escapes its place (found by the remote fuzzer) -------------------------------------
+@pytest.mark.parametrize("stmt, number", [("Exit For", 3001), ("Exit Do", 3001)])
+def test_exit_of_a_loop_that_is_not_there_is_3001_at_its_line(stmt, number):
+    with pytest.raises(SpelError) as ei:
+        run_source(f"Function main\n  Print 1\n  {stmt}\nFend\n")
+    assert (ei.value.number, ei.value.span.line) == (number, 3)
+    # a caller's loop is not the callee's: Exit For in f does not leave main's For
+    with pytest.raises(SpelError) as ei:
+        run_source("Function f\n  Exit For\nFend\nFunction main\n  Integer i\n  For i = 1 To 3\n    f\n  Next\n"
+                   "  Print i\nFend\n")
+    assert (ei.value.number, ei.value.span.line) == (3001, 2)
+
+
+@pytest.mark.parametrize("stmt, number", [("Exit For", 3001), ("Exit Do", 3001), ("Return", 2383),
+                                          ("GoTo nowhere", 3108)])
+def test_typed_control_flow_without_its_block_is_an_error_not_a_crash(stmt, number):
+    from spel.console import Console
+
+    console = Console("cx4")
+    with pytest.raises(SpelError) as ei:
+        console.execute(stmt)
+    assert ei.value.number == number
+    assert console.execute("Exit Function") == ""        # ends the typed line, nothing else
+    assert console.execute("Print 5").strip() == "5"      # the console still works
+
+
+def test_shell_quit_all_ends_the_line_and_the_shell_goes_on(capsys, monkeypatch):
+    monkeypatch.setattr("sys.stdin", open(os.devnull))
+    rc, out, err = spel(capsys, "shell", "-c", "Quit All", "-c", "Exit For", "-c", "Print 7")
+    assert rc == 1 and "error 3001" in out + err and "7" in out and "Traceback" not in err

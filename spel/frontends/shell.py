@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from ..errors import SpelError
+from ..interp.control import TaskQuit
 
 PROMPT, MORE = "> ", "... "
 HISTORY_FILE = "~/.spel_history"
@@ -112,6 +113,9 @@ class CommandWindow:
         while True:
             try:
                 output = self.console.execute(text)
+            except TaskQuit:  # Quit All: there are no tasks to quit here; the typed line ends
+                self.console.task.quit = False
+                return
             except SpelError as e:
                 if _open_block(e):  # For without Next...: read on
                     more = self.read(MORE)

@@ -588,6 +588,10 @@ class Interpreter:
         except GotoSignal as g:
             raise SpelRuntimeError(2381, f"GoTo {g.label}: the label is inside another block",
                                    frame.stmt.span if frame.stmt else span) from None
+        except (ExitFor, ExitDo) as e:  # never past a function: a caller's loop is not this Exit's loop
+            loop = "For" if isinstance(e, ExitFor) else "Do"
+            raise SpelRuntimeError(3001, f"Exit {loop} outside a {loop} loop",
+                                   frame.stmt.span if frame.stmt else span) from None
         except SpelRuntimeError as e:
             if self.tracer is not None and len(task.frames) == 1:
                 self.tracer.on_error(task, frame, frame.stmt, e)
