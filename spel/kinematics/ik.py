@@ -531,11 +531,11 @@ class NumericSolver(Solver):
             for _ in range(self.ITERATIONS):
                 pin.computeJointJacobians(model, data, q)
                 err = pin.log6(pin.updateFramePlacement(model, data, fid).actInv(target)).vector
-                if np.linalg.norm(err) < self.TOL:
+                if math.sqrt(err @ err) < self.TOL:  # = np.linalg.norm(err), without its overhead
                     break
                 J = pin.getFrameJacobian(model, data, fid, local)
                 dq = J.T @ np.linalg.solve(J @ J.T + damping, err)
-                q = np.clip(q + dq, lo, hi)
+                q = np.minimum(np.maximum(q + dq, lo), hi)  # = np.clip
             else:
                 break  # no convergence: this sample and the rest stay NaN
             q_before = solved
