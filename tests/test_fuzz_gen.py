@@ -93,10 +93,10 @@ str_expr = st.recursive(str_leaf, lambda c: st.one_of(
 ), max_leaves=4)
 
 # ---- points and motion ----------------------------------------------------------------------------------------
-reachable = st.builds(lambda x, y, z: f"XY({x}, {y}, {z}, 0, 0, 180)",
-                      st.integers(250, 350), st.integers(-100, 100), st.integers(250, 350))
+reachable = st.builds(lambda x, y, z: f"XY({x}, {y}, {z}, 0, -90, -90)",
+                      st.integers(250, 350), st.integers(-150, 150), st.integers(350, 450))
 point = st.one_of(reachable, st.sampled_from(["P1", "P2", "P3", "Here", "Here +X(10)", "P1 +Z(20)",
-                                              "XY(900, 0, 300, 0, 0, 180)", "P99", "P(i)"]))
+                                              "XY(900, 0, 300, 0, -90, -90)", "P99", "P(i)"]))
 motion = st.one_of(
     st.builds(lambda p: f"Go {p}", point),
     st.builds(lambda p: f"Move {p}", point),
@@ -113,7 +113,7 @@ motion = st.one_of(
 )
 
 # ---- statements -----------------------------------------------------------------------------------------------
-simple = st.one_of(
+basic = st.one_of(
     st.builds(lambda v, e: f"{v} = {e}", st.sampled_from(NUM_VARS + ["a(i)", "g(1)", "gp(j)", "b"]), num_expr),
     st.builds(lambda v, e: f"{v} = {e}", st.sampled_from(STR_VARS + ["sa$(j)"]), str_expr),
     st.builds(lambda e: f"Print {e}", num_expr),
@@ -123,9 +123,13 @@ simple = st.one_of(
     st.builds(lambda n: f"Redim a({n})", st.sampled_from(["3", "20", "2000", "i", "-1"])),
     st.builds(lambda n: f"Error {n}", st.sampled_from(["8000", "8500", "2242", "1", "99999"])),
     st.just("GoSub sub1"), st.just("Xqt 2, worker"), st.just("Exit Function"),
+    st.sampled_from(["Exit For", "Exit Do", "Return", "GoTo sub1", "EResume Next", "Quit All", "Halt 2",
+                     "Pallet 1, P1, P3, P1 +X(50), 3, 2", "P2 = Pallet(1, i)", "Print Pallet(1, 2)",
+                     "ECPSet 1, XY(0, 0, 100, 0, 0, 0)", "ECP 1", "Print UBound(sa$)", "TmReset 0",
+                     "MemOn 3", "Print MemSw(3)", "SetSw 1, On", "Signal 1", "Trap 1, Sw(1) = On GoTo eh"]),
     st.just("On 1"), st.just("Off 1"), st.just("Print s$"), st.just("Print Here"),
-    motion, motion,
 )
+simple = st.one_of(basic, motion)  # about half the statements move the robot or set up its motion
 
 
 def _blocks(children):
@@ -169,8 +173,9 @@ MAIN_HEAD = """Function main
   Double d
   Boolean b
   String s$, t$, sa$(5)
-  P1 = XY(300, 0, 300, 0, 0, 180)
-  P3 = XY(320, 50, 280, 0, 0, 180)
+  P1 = XY(300, 0, 400, 0, -90, -90)
+  P3 = XY(320, 50, 380, 0, -90, -90)
+  Motor On
 """
 
 
