@@ -76,9 +76,14 @@ def unwrap_path(values, start):
     360-turns next to the one before it (column by column)."""
     values = np.asarray(values, dtype=np.float64)
     seq = np.concatenate([np.reshape(start, (1,) + values.shape[1:]), values])
-    if (np.abs(np.diff(seq, axis=0)) < 180.0).all():  # no step of 180 or more (nor NaN): np.unwrap's
-        return seq[1:]  # corrections would all be zero, so the values as they are, bit for bit
-    return np.unwrap(seq, period=360.0, axis=0)[1:]
+    calm = np.abs(np.diff(seq, axis=0)) < 180.0  # no step of 180 or more (nor NaN): np.unwrap's corrections
+    if calm.all():  # would all be zero, so the values as they are, bit for bit
+        return seq[1:]
+    if seq.ndim == 1:
+        return np.unwrap(seq, period=360.0)[1:]
+    cols = np.flatnonzero(~calm.all(axis=0))  # np.unwrap treats columns independently: only those that wrap
+    seq[:, cols] = np.unwrap(seq[:, cols], period=360.0, axis=0)
+    return seq[1:]
 
 
 def j4flag_of(q4):
