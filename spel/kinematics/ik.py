@@ -221,9 +221,12 @@ class SphericalWristSolver(Solver):
         """J1-J3 (rad) for wrist centres W (N, 3) on one hand/elbow branch; NaN where unreachable."""
         wx, wy, wz = W[:, 0], W[:, 1], W[:, 2]
         r = np.hypot(wx, wy)
-        sgn = 1.0 if hand == "R" else -1.0
-        q1 = np.where(r < SHOULDER_EPS, q1_ref, np.arctan2(-sgn * wx, sgn * wy))
-        rho = sgn * r
+        if hand == "R":  # sgn = +1 (products by sgn are the values themselves)
+            q1, rho = np.arctan2(-wx, wy), r
+        else:
+            q1, rho = np.arctan2(wx, -wy), -r
+        if (r < SHOULDER_EPS).any():
+            q1 = np.where(r < SHOULDER_EPS, q1_ref, q1)
         d0, d1 = rho - self.O2[0], wz - self.O2[1]
         a, b = self.a, self.b
         A, Bc, K, base, _ = self._arm_consts
@@ -272,15 +275,19 @@ class SphericalWristSolver(Solver):
         Mp = {(i, j): Z[i, :, j] for i in range(3) for j in range(3)}  # = Ry(q4) Rx(q5) Ry(sigma q6)
         cb = np.clip(Mp[1, 1], -1.0, 1.0)
         sb = np.sqrt(1.0 - cb * cb)
-        sgn = 1.0 if wrist == "NF" else -1.0
-        b = np.arctan2(sgn * sb, cb)
         singular = sb < WRIST_EPS
-        a = np.arctan2(sgn * Mp[0, 1], sgn * Mp[2, 1])
-        c = np.arctan2(sgn * Mp[1, 0], -sgn * Mp[1, 2])
-        # at the singularity only a + c is known: keep J4 where it was
-        a_plus_c = np.arctan2(Mp[0, 2], Mp[0, 0])
-        a = np.where(singular, q4_ref, a)
-        c = np.where(singular, a_plus_c - q4_ref, c)
+        if wrist == "NF":  # sgn = +1: the products by sgn are the values themselves
+            b = np.arctan2(sb, cb)
+            a = np.arctan2(Mp[0, 1], Mp[2, 1])
+            c = np.arctan2(Mp[1, 0], -Mp[1, 2])
+        else:  # sgn = -1
+            b = np.arctan2(-sb, cb)
+            a = np.arctan2(-Mp[0, 1], -Mp[2, 1])
+            c = np.arctan2(-Mp[1, 0], Mp[1, 2])
+        if singular.any():  # at the singularity only a + c is known: keep J4 where it was
+            a_plus_c = np.arctan2(Mp[0, 2], Mp[0, 0])
+            a = np.where(singular, q4_ref, a)
+            c = np.where(singular, a_plus_c - q4_ref, c)
         return np.stack([a, b, self.sigma6 * c], axis=1)
 
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
