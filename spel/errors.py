@@ -106,6 +106,7 @@ ERRORS: dict[int, tuple[str, str]] = {
     4035: ("project", "Only the tool orientation changes: use ROT"),
     # 7000s: points and files
     7003: ("project", "Point file is malformed"),
+    7004: ("project", "Cannot write the file"),
     7007: ("epson", "Point is not defined"),
     7010: ("project", "Trace file is malformed"),
 }

@@ -249,8 +249,12 @@ class AtomicFile:
     def close(self):
         if not self.file.closed:
             self.file.close()
-            os.chmod(self.tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file the usual permissions
-            os.replace(self.tmp, self.path)
+            try:
+                os.chmod(self.tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file the usual permissions
+                os.replace(self.tmp, self.path)
+            except OSError:  # e.g. a folder of that name: no temporary file is left behind
+                self.discard()
+                raise
 
     def discard(self):
         if not self.file.closed:

@@ -122,6 +122,7 @@ def test_sigint_stops_the_run_and_leaves_a_complete_trace(tmp_path, capsys, monk
 # ---- front ends: missing files, folders, unwritable places ----------------------------------------------------
 def _cases(tmp):
     (tmp / "adir").mkdir()
+    (tmp / "adir" / "t.csv").mkdir()
     write(tmp / "ok.prg", "Function main\n  Print 1\nFend\n")
     write(tmp / "bad.csv", "garbage\n1,2\n")
     write(tmp / "bin.npz", b"\x00\xff\xfe junk", "wb")
@@ -130,7 +131,7 @@ def _cases(tmp):
     write(tmp / "bad.pts", "Point0 {\n  nNumber=1\n  rX=1e999\n}\n")
     return [
         (["run", "nofile.prg"], 1, "3005"), (["run", "adir"], 1, "3005"),
-        (["check", "nofile.prg"], 1, "3005"), (["check", "adir"], 1, "3005"),
+        (["check", "nofile.prg"], 1, "3005"), (["check", "adir/none.prg"], 1, "3005"),
         (["debug", "nofile.prg", "-c", "quit"], 1, "3005"), (["debug", "adir", "-c", "quit"], 1, "3005"),
         (["run", "ok.prg", "--points", "nofile.pts"], 1, "7003"), (["run", "ok.prg", "--points", "adir"], 1, "7003"),
         (["run", "ok.prg", "--points", "bad.pts"], 1, "bad.pts:3:"),
@@ -139,6 +140,7 @@ def _cases(tmp):
         (["run", "ok.prg", "--trace", "nodir/t.csv"], 2, "cannot write the trace"),
         (["run", "ok.prg", "--trace", "adir"], 2, "format"),
         (["run", "ok.prg", "--trace", "adir/x"], 2, "format"),
+        (["run", "ok.prg", "--trace", "adir/t.csv"], 2, "cannot write the trace"),   # t.csv is a folder
         (["run", "ok.prg", "--report-json", "nodir/r.json"], 2, "cannot write the report"),
         (["run", "ok.prg", "--dt", "nan"], 2, "--dt"), (["run", "ok.prg", "--max-time", "nan"], 2, "max-time"),
         (["run", "ok.prg", "--max-steps", "-5"], 2, "max-steps"),
@@ -224,3 +226,24 @@ def test_shell_quit_all_ends_the_line_and_the_shell_goes_on(capsys, monkeypatch)
     monkeypatch.setattr("sys.stdin", open(os.devnull))
     rc, out, err = spel(capsys, "shell", "-c", "Quit All", "-c", "Exit For", "-c", "Print 7")
     assert rc == 1 and "error 3001" in out + err and "7" in out and "Traceback" not in err
+
+
+# ---- SavePoints / LoadPoints with bad places --------------------------------------------------------------
+@pytest.mark.parametrize("stmt, number", [('SavePoints "nodir/x.pts"', 7004), ('SavePoints "adir"', 7004),
+                                          ('LoadPoints "adir"', 7003), ('LoadPoints "none.pts"', 7003)])
+def test_point_files_in_bad_places_are_errors_at_the_line(tmp_path, stmt, number):
+    (tmp_path / "adir").mkdir()
+    src = f"Function main\n  P1 = XY(300, 0, 400, 0, -90, -90)\n  {stmt}\nFend\n"
+    module = parse_text(src, str(tmp_path / "m.prg"))
+    from spel.controller import Controller
+    from spel.interp.interpreter import Interpreter
+    from spel.interp.program import Program
+    from spel.kinematics.robot import load_robot
+    import io
+
+    interp = Interpreter(Program.build([module]), Controller(load_robot("cx4"), dt=0.01), out=io.StringIO())
+    interp.base_dir = tmp_path
+    with pytest.raises(SpelError) as ei:
+        interp.run("main")
+    assert (ei.value.number, ei.value.span.line) == (number, 3)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["adir"] and list((tmp_path / "adir").iterdir()) == []

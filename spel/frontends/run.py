@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 from ..errors import SpelError
 
@@ -66,6 +67,9 @@ def run(args) -> int:
         except SpelError as e:
             print(f"spel: {e.message}", file=sys.stderr)
             return 2
+        if Path(args.trace).is_dir():
+            print(f"spel: cannot write the trace {args.trace}: it is a folder", file=sys.stderr)
+            return 2
     session = None
     report = None
     status = 0
@@ -97,7 +101,11 @@ def run(args) -> int:
         if session is not None:
             ctl = session.controller
             if ctl.trace is not None:
-                ctl.trace.close()  # the trace file appears, holding every sample up to here
+                try:
+                    ctl.trace.close()  # the trace file appears, holding every sample up to here
+                except OSError as e:  # e.g. a folder of that name: the samples cannot go there
+                    print(f"spel: cannot write the trace {args.trace}: {e.strerror or e}", file=sys.stderr)
+                    status = status or 2
             if report is not None:
                 if args.report:
                     print(report.table(), file=sys.stderr)

@@ -86,8 +86,8 @@ def _loadpoints(interp, frame, stmt):
     if not isinstance(name, str):
         raise SpelRuntimeError(2252, "LoadPoints needs a file name")
     path = _resolve_file(interp, name)
-    if not path.exists():
-        raise SpelRuntimeError(7003, f"point file {name} not found")
+    if not path.is_file():
+        raise SpelRuntimeError(7003, f"point file {name} {'is a folder' if path.is_dir() else 'not found'}")
     interp.ctl.points.clear()
     interp.ctl.labels.clear()
     interp.ctl.load_points(read_pts(path))
@@ -100,7 +100,10 @@ def _savepoints(interp, frame, stmt):
         raise SpelRuntimeError(2252, "SavePoints needs a file name")
     from ..trace import write_text_atomic
 
-    write_text_atomic(_resolve_file(interp, name), write_pts(interp.ctl.points, interp.ctl.robot.n))
+    try:
+        write_text_atomic(_resolve_file(interp, name), write_pts(interp.ctl.points, interp.ctl.robot.n))
+    except OSError as exc:  # a missing folder, a folder of that name, no permission: the old file stays as it was
+        raise SpelRuntimeError(7004, f"SavePoints {name}: {exc.strerror or exc}") from None
 
 
 # ---- I/O -------------------------------------------------------------------------------------------------
