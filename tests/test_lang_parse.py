@@ -214,3 +214,8 @@ def test_block_errors_name_the_unpaired_statement():
     with pytest.raises(SpelSyntaxError) as ei:
         parse_text("Function main\nFend\nFend\n", "p.prg")
     assert ei.value.span.line == 3 and "Fend without Function" in ei.value.message
+
+
+def test_no_break_and_ideographic_spaces_are_blanks():
+    stmts = body("Integer\u00a0i\n\u3000\u3000i = 1\u3000' full-width indent\nPrint\u00a0i")
+    assert [type(s).__name__ for s in stmts] == ["Decl", "Assign", "Print"]

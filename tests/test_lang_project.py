@@ -53,3 +53,8 @@ def test_cell_demo_checks_clean():
     files = sorted(str(p) for p in CELL.iterdir() if p.suffix.lower() in (".prg", ".pts", ".inc"))
     status, out, _ = spel("check", *files)
     assert status == 0 and out == ""
+
+
+def test_check_accepts_the_project_folder():
+    status, out, _ = spel("check", str(CELL))
+    assert status == 0 and out == ""

@@ -10,12 +10,12 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..errors import SpelError
+from ..errors import SpelError, SpelSyntaxError
 
 
 def add_parser(sub):
     p = sub.add_parser("check", help="parse and statically check programs and point files")
-    p.add_argument("files", nargs="+")
+    p.add_argument("files", nargs="+", help=".prg, .inc, .pts files or project folders")
     p.set_defaults(func=check)
 
 
@@ -56,8 +56,19 @@ def check_files(files: list[str], out=None) -> int:
     cache: dict = {}
     problems = 0
     modules = []
-    for f in files:
-        path = Path(f)
+    paths: list[Path] = []
+    for f in files:  # a folder stands for its programs, includes and point files
+        p = Path(f)
+        if p.is_dir():
+            found = sorted(q for q in p.iterdir() if q.suffix.lower() in (".prg", ".inc", ".pts") and q.is_file())
+            if not found:
+                print(format_problem(SpelSyntaxError(f"no .prg, .inc or .pts files in the folder {p}", None,
+                                                     number=3005), str(p), cache), file=out)
+                problems += 1
+            paths.extend(found)
+        else:
+            paths.append(p)
+    for path in paths:
         try:
             if path.suffix.lower() == ".pts":
                 read_pts(path)

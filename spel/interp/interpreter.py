@@ -30,6 +30,8 @@ from .scheduler import NEVER, Scheduler, Task
 
 MAX_CALL_DEPTH = 256
 PYTHON_RECURSION_LIMIT = 20000
+if sys.getrecursionlimit() < PYTHON_RECURSION_LIMIT:  # MAX_CALL_DEPTH SPEL+ calls need ~12 Python frames each
+    sys.setrecursionlimit(PYTHON_RECURSION_LIMIT)
 _POINT_NAME = __import__("re").compile(r"^p(\d+)$", __import__("re").I)
 
 
@@ -147,8 +149,6 @@ class Interpreter:
             A.Port: lambda e, f: ("port", self.eval(e.expr, f)), A.Dotted: self.eval_dotted,
             A.PointList: self.eval_point_list,
         }
-        if sys.getrecursionlimit() < PYTHON_RECURSION_LIMIT:
-            sys.setrecursionlimit(PYTHON_RECURSION_LIMIT)  # MAX_CALL_DEPTH SPEL+ calls need ~12 frames each
         self._init_data()
 
     # ---- program data --------------------------------------------------------------------------------------

@@ -22,7 +22,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 from lark.lexer import Lexer, PatternStr
 
 _WORD = re.compile(r"(?!\d)\w+\$?")
-_SPACE = re.compile(r"[ \t\f\r]*(?:'[^\n]*)?")
+_SPACE = re.compile(r"[ \t\f\r\u00a0\u3000]*(?:'[^\n]*)?")  # the grammar's %ignore, and a comment
 _NUMBER = re.compile(r"(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
 _TWO_CHAR_CMP = {"<>", "><", "<=", ">=", "=<", "=>"}
 _PUNCT = {"+": "ADD_OP", "-": "ADD_OP", "*": "MUL_OP", "/": "MUL_OP", "<": "CMP_OP", ">": "CMP_OP"}
