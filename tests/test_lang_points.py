@@ -134,3 +134,10 @@ def test_malformed_point_file_is_7003_with_line():
     with pytest.raises(SpelError) as ei:
         parse_pts("Point0 {\n\tnNumber=1\n", "bad.pts")
     assert ei.value.number == 7003
+
+
+def test_at_local_converts_into_the_local_frame():
+    # Local 1: origin (100, 0, 0), turned U 90. Base (150, 20, 5) is (50, 20, 5) from the origin; turned by
+    # -90 deg about Z that is (20, -50, 5), and U 0 becomes -90
+    assert lines("Local 1, XY(100, 0, 0, 90, 0, 0)\nP1 = XY(150, 20, 5, 0, 0, 0) @1\nPrint P1") == \
+        ["XY(20.000, -50.000, 5.000, -90.000, 0.000, 0.000) /1"]
