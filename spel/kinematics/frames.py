@@ -179,16 +179,25 @@ def rotation_angle_deg(R0, R1) -> float:
 
 def slerp(R0, R1, s):
     """Rotations (N, 3, 3) on the shortest path from R0 (s = 0) to R1 (s = 1); ``s`` of shape (N,)."""
-    s = np.asarray(s, dtype=np.float64)
-    rv = rotvec_from_rot(np.asarray(R0).T @ np.asarray(R1))
+    return slerp_between(R0, R1)[0](s)
+
+
+def slerp_between(R0, R1):
+    """(``orient(s)`` -> rotations (N, 3, 3) from R0 to R1 as :func:`slerp`, the angle in degrees as
+    :func:`rotation_angle_deg`): the rotation between them computed once for both, and for every call."""
+    R0 = np.asarray(R0, dtype=np.float64)
+    rv = rotvec_from_rot(R0.T @ np.asarray(R1))
     angle = np.linalg.norm(rv)
     if angle < 1e-15:
-        return np.broadcast_to(np.asarray(R0, dtype=np.float64), s.shape + (3, 3)).copy()
+        return (lambda s: np.broadcast_to(R0, np.shape(s) + (3, 3)).copy()), float(np.degrees(angle))
     # R0 (I + sin K + (1 - cos) K^2) = R0 + sin (R0 K) + (1 - cos) (R0 K^2): two 3x3 products, then per sample
     # only scaled sums (no stack of matrix products)
-    R0 = np.asarray(R0, dtype=np.float64)
     K = skew(rv / angle)
     R0K = R0 @ K
     R0K2 = R0K @ K
-    th = s * angle
-    return R0 + np.sin(th)[..., None, None] * R0K + (1.0 - np.cos(th))[..., None, None] * R0K2
+
+    def orient(s):
+        th = np.asarray(s, dtype=np.float64) * angle
+        return R0 + np.sin(th)[..., None, None] * R0K + (1.0 - np.cos(th))[..., None, None] * R0K2
+
+    return orient, float(np.degrees(angle))

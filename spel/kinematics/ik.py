@@ -234,7 +234,7 @@ class SphericalWristSolver(Solver):
         C = ((d0 * d0 + d1 * d1) - aa - bb) / 2.0
         cosarg = C / K
         reach = np.abs(cosarg) <= 1.0 + 1e-12
-        acos = np.arccos(np.clip(cosarg, -1.0, 1.0))
+        acos = np.arccos(np.minimum(np.maximum(cosarg, -1.0), 1.0))  # = np.clip, without its wrapper
         ang_d = np.arctan2(d1, d0)
         # both elbow solutions at once, as rows 0 (base + acos) and 1 (base - acos) of (2, N) arrays
         th3s = np.stack([base + acos, base - acos])
@@ -273,7 +273,7 @@ class SphericalWristSolver(Solver):
         # Mp = B^T M R0^T B for every sample: one (3n, 3) @ (3, 3) and one (3, 3) @ (3, 3n) product
         Z = (self.B.T @ (rows.reshape(3 * n, 3) @ self._R0tB).reshape(3, 3 * n)).reshape(3, n, 3)
         Mp = {(i, j): Z[i, :, j] for i in range(3) for j in range(3)}  # = Ry(q4) Rx(q5) Ry(sigma q6)
-        cb = np.clip(Mp[1, 1], -1.0, 1.0)
+        cb = np.minimum(np.maximum(Mp[1, 1], -1.0), 1.0)
         sb = np.sqrt(1.0 - cb * cb)
         singular = sb < WRIST_EPS
         if wrist == "NF":  # sgn = +1: the products by sgn are the values themselves
@@ -309,7 +309,7 @@ class SphericalWristSolver(Solver):
         """Joints (deg) of poses T (N, 4, 4) on the branch ``cfg``; off a path also on their turns (flags)."""
         W = T[:, :3, 3] - np.einsum("nij,j->ni", T[:, :3, :3], self.v_flange)
         q123 = self._arm(W, cfg.hand, cfg.elbow, np.radians(q_ref[0]) * self.s1)
-        q456 = self._wrist(T[:, :3, :3], np.nan_to_num(q123), cfg.wrist, np.radians(q_ref[3]))
+        q456 = self._wrist(T[:, :3, :3], np.where(np.isnan(q123), 0.0, q123), cfg.wrist, np.radians(q_ref[3]))
         q = np.degrees(np.concatenate([q123, q456], axis=1))
         if path:
             return q

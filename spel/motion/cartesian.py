@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import MotionError
-from ..kinematics.frames import inv_pose, make_pose, rotation_angle_deg, slerp
+from ..kinematics.frames import inv_pose, make_pose, slerp_between
 from .base import MotionRequest, Trajectory, decel_distances, finish, left_mul, sample_times
 from .paths import CirclePath, LinePath
 from .profiles import Trapezoid
@@ -59,7 +59,7 @@ def plan_cartesian(req: MotionRequest) -> Trajectory:
     else:  # arc3, or arc with an ECP: the 3-D circle through the three contacts
         path = CirclePath.through(*pos)
     R0, R1 = frames[0][:3, :3], frames[-1][:3, :3]
-    return plan_cp_path(req, path, lambda s: slerp(R0, R1, s), rotation_angle_deg(R0, R1))
+    return plan_cp_path(req, path, *slerp_between(R0, R1))
 
 
 def plan_cp_path(req: MotionRequest, path, orient, angle: float) -> Trajectory:

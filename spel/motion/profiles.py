@@ -60,7 +60,7 @@ class Trapezoid:
         return self.t_acc + self.t_cruise
 
     def pos(self, t):
-        t = np.clip(np.asarray(t, dtype=np.float64), 0.0, self.duration)
+        t = np.minimum(np.maximum(np.asarray(t, dtype=np.float64), 0.0), self.duration)  # = np.clip
         vp, ta, tc = self.peak, self.t_acc, self.t_cruise
         t2 = ta + tc
         s_acc = 0.5 * self.a * t * t
