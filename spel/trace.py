@@ -142,10 +142,16 @@ class TraceRecorder:
 
     def close(self):
         """Flush and close the sink (the file appears, complete, under its name). No-op without a sink."""
-        if self._sink is not None:
-            self.flush()
-            self._sink.close()
-            self._sink = None
+        sink = self._sink
+        if sink is not None:
+            try:
+                self.flush()
+                sink.close()
+            except BaseException:  # a second Ctrl+C while writing, a full disk: no temporary file is left behind
+                sink.discard()
+                raise
+            finally:
+                self._sink = None
 
     # -- reading --------------------------------------------------------------------------------------------
     def _require_memory(self):

@@ -247,3 +247,23 @@ def test_point_files_in_bad_places_are_errors_at_the_line(tmp_path, stmt, number
         interp.run("main")
     assert (ei.value.number, ei.value.span.line) == (number, 3)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["adir"] and list((tmp_path / "adir").iterdir()) == []
+
+
+@pytest.mark.parametrize("name", ["t.csv", "t.npz", "t.json"])
+def test_an_interrupted_close_leaves_no_temporary_file(tmp_path, name, monkeypatch):
+    """A second Ctrl+C while the last samples are written: no file under the name, no temporary file."""
+    from spel.trace import TraceRecorder
+    from spel.tracetools.formats import open_sink
+
+    rec = TraceRecorder(6, 0.001)
+    rec.stream_to(open_sink(tmp_path / name, 6, 0.001))
+    rec.append(np.arange(10), 1, np.zeros((10, 6)), np.zeros((10, 6)))
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(rec._sink, "write", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        rec.close()
+    assert list(tmp_path.iterdir()) == []
+    rec.close()  # closing again is a no-op

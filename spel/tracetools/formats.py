@@ -177,7 +177,10 @@ class NpzSink:
 
     def discard(self):
         self.raw.close()
-        os.unlink(self.raw_path)
+        try:
+            os.unlink(self.raw_path)
+        except FileNotFoundError:  # close() got as far as removing it
+            pass
 
 
 def _zip_info(name: str) -> zipfile.ZipInfo:
