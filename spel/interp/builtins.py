@@ -461,6 +461,8 @@ def _pagl(interp, p, j):
     j = int(num(j))
     if not 1 <= j <= interp.ctl.robot.n:
         raise SpelRuntimeError(2265)
+    if not isinstance(p, Point):
+        raise SpelRuntimeError(2252, f"Type mismatch: PAgl needs a point, got {V.type_name(p)}")
     if p.joints is not None:
         return float(p.joints[j - 1])
     from ..motion.ptp import target_joints
