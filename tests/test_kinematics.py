@@ -111,3 +111,19 @@ def test_ur5_numeric_ik_converges_from_a_nearby_seed():
     qs, ok = r.solver.solve(r.fk(q)[None], q + 3.0)
     assert ok[0]
     assert np.allclose(r.fk(qs[0]), r.fk(q), atol=1e-6)
+
+
+def test_cx4_ik_is_exact_at_the_wrist_singularity():
+    # J5 = 0 exactly: only J4 + J6 is determined; the solution must still reproduce the pose (a 100 mm tool
+    # magnifies any error in J4 + J6)
+    r = load_robot("cx4")
+    tool = pose_from_xyzuvw(0, 0, 100, 0, 0, 0)
+    rng = np.random.default_rng(3)
+    for _ in range(100):
+        q = rng.uniform(r.range[:, 0] * 0.9, r.range[:, 1] * 0.9)
+        q[4] = 0.0
+        T = r.fk(q)
+        for path in (False, True):
+            qs, ok = r.solver.solve(T[None], q + rng.normal(0, 1, 6), r.solver.config_of(q), path=path)
+            assert ok[0]
+            assert np.abs(r.fk(qs[0]) @ tool - T @ tool).max() < 1e-6

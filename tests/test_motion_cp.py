@@ -164,7 +164,9 @@ def test_crossing_the_wrist_singularity_on_a_line_is_4011_and_the_trace_stops_be
         interp.run()
     t, lines, q, pose = ctl.trace.arrays()
     move = lines == 7
-    assert move.sum() > 100 and pose[move, 0].max() < 0  # every sample up to the stop, none beyond x = 0
+    # every sample up to the stop, none beyond x = 0 (the singular pose itself, x = 0, is reachable: J4 keeps
+    # its value there; the flip comes on the next sample)
+    assert move.sum() > 100 and pose[move, 0].max() < 1e-9
     assert np.abs(np.diff(q[move], axis=0)).max() < 852 * 0.001 + 1e-9
 
 

@@ -274,7 +274,8 @@ class SphericalWristSolver(Solver):
         Z = (self.B.T @ (rows.reshape(3 * n, 3) @ self._R0tB).reshape(3, 3 * n)).reshape(3, n, 3)
         Mp = {(i, j): Z[i, :, j] for i in range(3) for j in range(3)}  # = Ry(q4) Rx(q5) Ry(sigma q6)
         cb = np.minimum(np.maximum(Mp[1, 1], -1.0), 1.0)
-        sb = np.sqrt(1.0 - cb * cb)
+        # |sin J5| from the entries it scales, not sqrt(1 - cos^2): exact zero at J5 = 0 (no 1e-8 rounding floor)
+        sb = np.hypot(Mp[0, 1], Mp[2, 1])
         singular = sb < WRIST_EPS
         if wrist == "NF":  # sgn = +1: the products by sgn are the values themselves
             b = np.arctan2(sb, cb)
@@ -371,7 +372,7 @@ class SphericalWristSolver(Solver):
         MC = [[M[k][0] * C[0][j] + M[k][1] * C[1][j] + M[k][2] * C[2][j] for j in range(3)] for k in range(3)]
         Mp = [[Bm[0][i] * MC[0][j] + Bm[1][i] * MC[1][j] + Bm[2][i] * MC[2][j] for j in range(3)] for i in range(3)]
         cb = min(max(Mp[1][1], -1.0), 1.0)
-        sb = math.sqrt(1.0 - cb * cb)
+        sb = math.hypot(Mp[0][1], Mp[2][1])  # |sin J5|, as in _wrist
         sw = 1.0 if cfg.wrist == "NF" else -1.0
         b = math.atan2(sw * sb, cb)
         if sb < WRIST_EPS:

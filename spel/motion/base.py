@@ -173,8 +173,10 @@ def sample_times(duration: float, dt: float) -> np.ndarray:
 def check_joint_path(robot, q_start, q, dt, cp: bool):
     """First refusal along a joint path (samples (N, n) after ``q_start``): (index, MotionError) or (N, None).
 
-    Order of checks per sample: no IK solution (4010), outside the joint range (4001); on CP paths also a
-    branch flip (4011) and a joint faster than its maximum (4012). PTP paths are speed-limited by construction.
+    Order of checks per sample: no IK solution (4010); on CP paths a branch flip (4011: a joint jumping more
+    than FLIP_JUMP in one sample, which also explains a flipped value outside the range); outside the joint
+    range (4001); on CP paths a joint faster than its maximum (4012). PTP paths are speed-limited by
+    construction.
     """
     n = len(q)
     if n == 0:
@@ -203,7 +205,7 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     if bad_nan[k]:
         return k, MotionError(4010, "Target cannot be reached: no inverse kinematics solution on the path"
                               if cp else "Target cannot be reached: no inverse kinematics solution")
-    if bad_rng[k]:
+    if bad_rng[k] and not bad_flip[k]:
         j = int(np.argmax(robot.out_of_range(q[k])))
         lo, hi = robot.range[j]
         return k, MotionError(4001, f"J{j + 1} would be {q[k, j]:.3f}, outside its range {lo:g} to {hi:g}")
