@@ -289,3 +289,25 @@ def test_io_labels_name_bits():
     interp.io_labels.update({"gripper": 12, "partin": 8})
     interp.run()
     assert out.getvalue() == "11\n" and ctl.outputs[12] == 1
+
+
+def test_vision_stub_with_configured_results():
+    from io import StringIO
+
+    from spel.controller import Controller
+    from spel.interp.interpreter import Interpreter
+    from spel.interp.program import Program
+    from spel.kinematics.robot import load_robot
+    from spel.syntax.parser import parse_text
+
+    src = ("Function main\n  Boolean found\n  Real x, y, u\n  VRun FindPart\n  VGet FindPart.Blob01.Found, found\n"
+           "  VGet FindPart.Corr01.RobotXYU, found, x, y, u\n  Print found, \" \", x, \" \", y, \" \", u\n"
+           "  VSet FindPart.Blob01.Found, False\n  VGet FindPart.Blob01.Found, found\n  Print found\n"
+           "  VGet FindPart.Blob01.Area, x\nFend\n")
+    out = StringIO()
+    interp = Interpreter(Program.build([parse_text(src)]), Controller(load_robot("cx4")), out=out)
+    interp.vision.update({"findpart.blob01.found": True, "findpart.corr01.robotxyu": (True, 250.5, -10, 90)})
+    with pytest.raises(SpelError) as ei:
+        interp.run()
+    assert out.getvalue() == "True 250.5 -10 90\nFalse\n"
+    assert ei.value.number == 3006 and "findpart.blob01.area" in ei.value.message

@@ -568,3 +568,57 @@ def _setin(interp, frame, stmt):
 def _setinw(interp, frame, stmt):
     port, value = _values(interp, frame, stmt, 2, 2)
     _set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFFFF, 16)
+
+
+# ---- vision: a documented stub with configurable results -----------------------------------------------------
+def _vision_key(expr, what) -> str:
+    if isinstance(expr, A.Dotted):
+        return ".".join(expr.parts).lower()
+    if isinstance(expr, A.Name):
+        return expr.key
+    raise SpelRuntimeError(2264, f"{what} needs a sequence or a sequence.object.property")
+
+
+def _vision(interp, stmt):
+    results = getattr(interp, "vision", None)
+    if not results:
+        raise SpelRuntimeError(3006, f"{stmt.name}: vision is not emulated (no vision results configured)")
+    return results
+
+
+@command("vrun")
+def _vrun(interp, frame, stmt):
+    """``VRun seq``: succeeds when results for ``seq`` are configured in ``Interpreter.vision``."""
+    results = _vision(interp, stmt)
+    if len(stmt.args) != 1 or stmt.args[0] is None:
+        raise SpelRuntimeError(2264, "VRun takes one sequence")
+    seq = _vision_key(stmt.args[0], "VRun")
+    if not any(k == seq or k.startswith(seq + ".") for k in results):
+        raise SpelRuntimeError(3006, f"VRun {seq}: no vision results configured for this sequence")
+
+
+@command("vget")
+def _vget(interp, frame, stmt):
+    """``VGet seq.obj.prop, var [, var...]``: the configured value (a tuple fills several variables)."""
+    results = _vision(interp, stmt)
+    if len(stmt.args) < 2 or any(a is None for a in stmt.args):
+        raise SpelRuntimeError(2264, "VGet seq.object.property, variable [, variable...]")
+    key = _vision_key(stmt.args[0], "VGet")
+    if key not in results:
+        raise SpelRuntimeError(3006, f"VGet {key}: no vision result configured")
+    value = results[key]
+    values = list(value) if isinstance(value, (tuple, list)) else [value]
+    targets = stmt.args[1:]
+    if len(values) < len(targets):
+        raise SpelRuntimeError(2264, f"VGet {key} gives {len(values)} values, {len(targets)} variables given")
+    for target, v in zip(targets, values):
+        interp.assign(target, v, frame)
+
+
+@command("vset")
+def _vset(interp, frame, stmt):
+    results = _vision(interp, stmt)
+    if len(stmt.args) < 2 or any(a is None for a in stmt.args):
+        raise SpelRuntimeError(2264, "VSet seq.object.property, value")
+    vals = [interp.eval(a, frame) for a in stmt.args[1:]]
+    results[_vision_key(stmt.args[0], "VSet")] = vals[0] if len(vals) == 1 else tuple(vals)

@@ -126,6 +126,7 @@ class Interpreter:
         self.files: dict[int, object] = {}  # WOpen/ROpen ... As #n -> open file
         self.timers: dict[int, int] = {}  # TmReset n -> tick
         self.io_labels: dict[str, int] = {}  # I/O label (lower case) -> bit or port number
+        self.vision: dict[str, object] = {}  # "seq.object.property" (lower case) -> VGet value (vision stub)
         from . import robot_commands  # noqa: F401 - registers the robot commands
         from .builtins import FUNCTIONS
         from .commands import COMMANDS
