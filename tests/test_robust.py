@@ -267,3 +267,13 @@ def test_an_interrupted_close_leaves_no_temporary_file(tmp_path, name, monkeypat
         rec.close()
     assert list(tmp_path.iterdir()) == []
     rec.close()  # closing again is a no-op
+
+
+@pytest.mark.parametrize("text", ["\u00b20", "\u0663", "1\u00b2"])
+def test_unicode_digits_never_crash_the_lexer(text):
+    """Found by the long fuzz run: "²".isdigit() is True, but no SPEL+ number starts with it (was AttributeError)."""
+    src = decode_source(f"Function main\n  If 0 Then\n  ElseIf {text} Then\n  EndIf\nFend\n".encode("utf-8"))
+    try:
+        run_source(src)
+    except SpelError as e:
+        assert e.span is not None and e.span.line in (2, 3)  # (an ElseIf condition reports the If line)

@@ -117,7 +117,8 @@ class FastLexer(Lexer):
                     if typ is not None:
                         tok = Token(typ, word, pos, line, col)
                         pos = stop
-            elif ch.isdigit() or (ch == "." and pos + 1 < end and text[pos + 1].isdigit() and dot not in accepts):
+            elif "0" <= ch <= "9" or (ch == "." and pos + 1 < end and "0" <= text[pos + 1] <= "9"
+                                      and dot not in accepts):  # ASCII digits only: "²".isdigit() is True
                 if "NUMBER" in accepts:
                     m = _NUMBER.match(text, pos)
                     tok = Token("NUMBER", m.group(0), pos, line, col)
