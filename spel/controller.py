@@ -196,7 +196,8 @@ class Controller:
     def here(self) -> Point:
         """The current (commanded) position as a point in local 0, with the current configuration flags."""
         self.sync()
-        return Point(tuple(float(c) for c in xyzuvw_from_pose(self.tcp_pose())), 0, self.config())
+        # rounded to 1e-9 mm/deg: FK noise (1e-14) would otherwise print as CY(Here) = -1.4E-14 instead of 0
+        return Point(tuple(round(float(c), 9) + 0.0 for c in xyzuvw_from_pose(self.tcp_pose())), 0, self.config())
 
     def joints_now(self) -> np.ndarray:
         self.sync()

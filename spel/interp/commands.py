@@ -184,6 +184,7 @@ def wait_statement(interp, frame, stmt: A.Wait):
             raise SpelRuntimeError(2266, f"Wait {t:g}: time out of range (0-2147483 s)")
         interp.sched.sleep(int(round(t / interp.dt)))
         interp.task.timed_out = False
+        interp.ctl.advance(interp.sched.tick, stmt.span.line)  # the still samples belong to this Wait
         return
     cond = args[0]
     timeout = NEVER
@@ -193,6 +194,7 @@ def wait_statement(interp, frame, stmt: A.Wait):
         timeout = int(round(interp.tmout / interp.dt))
     ok = interp.sched.wait_until(lambda: V.truth(interp.eval(cond, frame)), timeout)
     interp.task.timed_out = not ok
+    interp.ctl.advance(interp.sched.tick, stmt.span.line)
     if not ok and len(args) == 1:
         raise SpelRuntimeError(2280)
 
@@ -212,11 +214,19 @@ def _cls(interp, frame, stmt):
     """``Cls`` clears the Run window: a no-op for the emulator's stdout (documented stub)."""
 
 
+#: I/O functions: ``Wait Sw(1)`` alone waits for the input to come on, like ``Wait Sw(1) = On``.
+_IO_CONDITIONS = {"sw", "in", "inw", "oport", "out", "memsw", "memin", "motor", "athome"}
+
+
 def _is_time(interp, expr, frame) -> bool:
-    """``Wait 0.5`` waits a time; ``Wait Sw(1) = On`` (a comparison or a Boolean) waits for a condition."""
-    if isinstance(expr, A.BinOp) and expr.op in ("=", "<>", "><", "<", ">", "<=", ">=", "and", "or", "xor"):
+    """``Wait 0.5`` waits a time; ``Wait Sw(1) = On`` (a comparison, a Boolean, or an I/O function such as
+    ``Wait MemSw(1)``) waits for a condition."""
+    if isinstance(expr, A.BinOp) and expr.op in ("=", "<>", "><", "<", ">", "<=", ">=", "and", "or", "xor",
+                                                 "mask"):
         return False
     if isinstance(expr, A.UnOp) and expr.op == "not":
+        return False
+    if isinstance(expr, A.Call) and expr.key in _IO_CONDITIONS:
         return False
     v = interp.eval(expr, frame)
     return not isinstance(v, bool)

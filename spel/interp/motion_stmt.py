@@ -80,6 +80,8 @@ def exec_motion(interp, stmt: A.Motion, frame):
     m = stmt.mods
     if m.sync:
         raise SpelRuntimeError(3006, f"{stmt.command.capitalize()} SYNC (multi-robot) is not emulated")
+    if m.other:  # modifiers the grammar keeps but nothing emulates (force control: FC1, CF...)
+        raise SpelRuntimeError(3006, f"{stmt.command.capitalize()} modifier {m.other[0]} is not emulated")
     if m.parallel:
         _check_parallel(stmt)
         if _uses_here(stmt.targets):

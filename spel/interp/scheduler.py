@@ -90,6 +90,8 @@ class Scheduler:
             except BaseException as exc:  # noqa: BLE001 - recorded, re-raised by the main task
                 if self.failure is None:
                     self.failure = exc
+                for other in self.tasks.values():  # an unhandled error ends every task, at its next statement
+                    other.quit = True
             finally:
                 task.state = "done"
                 self.release_locks(task)
@@ -131,7 +133,9 @@ class Scheduler:
             if t.state == "ready":
                 key = (self.tick, t.number)
             elif t.state == "waiting":
-                if t.cond is not None and t.cond():
+                if t.quit:  # a task being ended wakes at once (to end), whatever it waited for
+                    key = (self.tick, t.number)
+                elif t.cond is not None and t.cond():
                     key = (self.tick, t.number)
                 else:
                     key = (t.wake, t.number)
@@ -148,7 +152,8 @@ class Scheduler:
                 raise TaskQuit()
             nxt = self._candidate()
             target = NEVER if nxt is None else (
-                nxt.wake if nxt.state == "waiting" and not (nxt.cond is not None and nxt.cond()) else self.tick)
+                nxt.wake if nxt.state == "waiting" and not nxt.quit and not (nxt.cond is not None and nxt.cond())
+                else self.tick)
             if target == NEVER:
                 if waiting:  # everyone (me included) is waiting forever
                     me.state = "ready"
@@ -167,6 +172,8 @@ class Scheduler:
             nxt.state, nxt.cond = "ready", None
             self.current = nxt
             if nxt is me:
+                if me.quit and waiting:
+                    raise TaskQuit()
                 return
             me.go.clear()
             nxt.go.set()
