@@ -224,15 +224,7 @@ class Debugger(Tracer, cmd.Cmd):
             pass
 
     def _save_history(self):
-        if not self._readline_ready:
-            return
-        try:
-            import readline
-
-            readline.set_history_length(1000)
-            readline.write_history_file(os.path.expanduser(HISTORY_FILE))
-        except (ImportError, OSError):
-            pass
+        save_history(self._readline_ready)
 
     def _install_sigint(self):
         """On a terminal, Ctrl-C stops the running program at its next statement; returns the old handler."""
@@ -789,3 +781,16 @@ def _isatty(f) -> bool:
 
 
 __all__ = ["Debugger", "format_value", "type_title"]
+
+
+def save_history(enabled: bool):
+    """Write the readline history (shared by ``spel debug`` and ``spel shell``) when ``enabled``."""
+    if not enabled:
+        return
+    try:
+        import readline
+
+        readline.set_history_length(1000)
+        readline.write_history_file(os.path.expanduser(HISTORY_FILE))
+    except (ImportError, OSError):
+        pass

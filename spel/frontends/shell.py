@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from ..errors import SpelError
+from ..debugger.repl import save_history
 from ..interp.control import TaskQuit
 
 PROMPT, MORE = "> ", "... "
@@ -106,7 +107,7 @@ class CommandWindow:
                     continue
                 self.run(line)
         finally:
-            _save_history(self.tty)
+            save_history(self.tty)
         return self.status
 
     def run(self, text: str):
@@ -159,13 +160,3 @@ def _setup_readline():
         pass
 
 
-def _save_history(tty: bool):
-    if not tty:
-        return
-    try:
-        import readline
-
-        readline.set_history_length(1000)
-        readline.write_history_file(os.path.expanduser(HISTORY_FILE))
-    except (ImportError, OSError):
-        pass

@@ -94,12 +94,13 @@ def _syntax_error(exc: UnexpectedInput, pre: Preprocessed, file: str) -> SpelSyn
     return SpelSyntaxError(msg, Span(ofile, oline, col), context=_context(pre.lines, line, col))
 
 
-def parse_preprocessed(pre: Preprocessed, file: str) -> A.Module:
+def _parse_flat(pre: Preprocessed, file: str) -> list[A.Stmt]:
+    """The flat statement list of preprocessed source, Lark's errors turned into SpelSyntaxErrors."""
     with _LOCK:
         _TRANSFORMER.file = file
         _TRANSFORMER.origins = pre.origins
         try:
-            stmts = _parse(pre.text)
+            return _parse(pre.text)
         except UnexpectedInput as exc:
             raise _syntax_error(exc, pre, file) from None
         except VisitError as exc:  # a transformer method raised
@@ -108,7 +109,10 @@ def parse_preprocessed(pre: Preprocessed, file: str) -> A.Module:
             raise
         finally:
             _TRANSFORMER.origins = None
-    return fold_module(file, stmts)
+
+
+def parse_preprocessed(pre: Preprocessed, file: str) -> A.Module:
+    return fold_module(file, _parse_flat(pre, file))
 
 
 def parse_text(text: str, file: str = "<input>", base: Path | None = None,
@@ -126,16 +130,7 @@ def parse_file(path: str | Path, defines: dict[str, str] | None = None) -> A.Mod
 
 def parse_statements(text: str, file: str = "<command>") -> list[A.Stmt]:
     """Parse loose statements (the command window, ``!stmt`` in the debugger): blocks are folded, no Function."""
-    pre = Preprocessor().run_text(text, file)
-    with _LOCK:
-        _TRANSFORMER.file = file
-        _TRANSFORMER.origins = pre.origins
-        try:
-            stmts = _parse(pre.text)
-        except UnexpectedInput as exc:
-            raise _syntax_error(exc, pre, file) from None
-        finally:
-            _TRANSFORMER.origins = None
+    stmts = _parse_flat(Preprocessor().run_text(text, file), file)
     from .blocks import _Folder
 
     body, _ = _Folder(stmts).body(set(), None)
