@@ -572,43 +572,31 @@ def _bit(k, what="bit"):
     return k
 
 
-@values_fn("sw", n=(1, 1))
-def _sw(interp, k):
-    return interp.ctl.inputs.get(_bit(k), 0)
+def port_value(table: dict, port: int, width: int) -> int:
+    """The ``width``-bit value of port ``port`` (bits port*width .. port*width+width-1, bit 0 lowest)."""
+    return sum(table.get(port * width + i, 0) << i for i in range(width))
 
 
-@values_fn("in", n=(1, 1))
-def _in(interp, port):
-    port = _bit(port, "port")
-    return sum(interp.ctl.inputs.get(port * 8 + i, 0) << i for i in range(8))
+def _bit_reader(table_name):
+    def read(interp, k):
+        return getattr(interp.ctl, table_name).get(_bit(k), 0)
+
+    return read
 
 
-@values_fn("inw", n=(1, 1))
-def _inw(interp, port):
-    port = _bit(port, "port")
-    return sum(interp.ctl.inputs.get(port * 16 + i, 0) << i for i in range(16))
+def _port_reader(table_name, width):
+    def read(interp, port):
+        return port_value(getattr(interp.ctl, table_name), _bit(port, "port"), width)
+
+    return read
 
 
-@values_fn("oport", n=(1, 1))
-def _oport(interp, k):
-    return interp.ctl.outputs.get(_bit(k), 0)
-
-
-@values_fn("out", n=(1, 1))
-def _out_fn(interp, port):
-    port = _bit(port, "port")
-    return sum(interp.ctl.outputs.get(port * 8 + i, 0) << i for i in range(8))
-
-
-@values_fn("memsw", n=(1, 1))
-def _memsw(interp, k):
-    return interp.ctl.memio.get(_bit(k), 0)
-
-
-@values_fn("memin", n=(1, 1))
-def _memin(interp, port):
-    port = _bit(port, "port")
-    return sum(interp.ctl.memio.get(port * 8 + i, 0) << i for i in range(8))
+# Sw/Oport/MemSw read one bit; In/InW/Out/MemIn read a byte or word of inputs, outputs or memory I/O
+for _name, _table in (("sw", "inputs"), ("oport", "outputs"), ("memsw", "memio")):
+    values_fn(_name, n=(1, 1))(_bit_reader(_table))
+for _name, _table, _width in (("in", "inputs", 8), ("inw", "inputs", 16), ("out", "outputs", 8),
+                              ("memin", "memio", 8)):
+    values_fn(_name, n=(1, 1))(_port_reader(_table, _width))
 
 
 # ---- setters: CX(P1) = 25, P(3) = ... ----------------------------------------------------------------------
