@@ -647,8 +647,9 @@ def test_a_long_execute_is_not_idle(project):
     rc, srv = make_server(project, realtime=True, idle_timeout=0.1)
     with srv:
         c = Client(srv.port, login="")
-        assert c.q('$Execute,"Call slow"') == "#Execute,0"  # 0.4 s of waits, silent client: still connected
-        assert c.q("$GetVariable,finished") == "#GetVariable,1"
+        # 0.4 s of waits, a silent client: still connected, and the command ran to its end (read in the same
+        # reply: a second request could itself arrive after the 0.1 s idle limit on a busy machine)
+        assert c.q('$Execute,"Call slow; Print finished"') == '#Execute,"1"'
         assert c.sock.recv(100) == b""  # then idle: closed
         c.close()
 
