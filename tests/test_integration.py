@@ -58,3 +58,16 @@ def test_a_motion_modifier_nothing_emulates_is_3006_naming_it():
     with pytest.raises(SpelError) as err:
         run_source(src)
     assert err.value.number == 3006 and "FC1" in err.value.message and err.value.span.line == 3
+
+
+@pytest.mark.parametrize("src,line", [
+    # line 5 is the ElseIf whose condition fails (1 / 0), not the If on line 3
+    ("Function main\n    Integer a\n    If a = 1 Then\n        Print 1\n    ElseIf 1 / a = 2 Then\n"
+     "        Print 2\n    EndIf\nFend\n", 5),
+    # line 5 is the Loop While line
+    ("Function main\n    Integer a\n    Do\n        a = a + 1\n    Loop While 1 / (a - 1) > 0\nFend\n", 5),
+])
+def test_an_error_in_a_block_condition_is_reported_at_its_own_line(src, line):
+    with pytest.raises(SpelError) as err:
+        run_source(src)
+    assert err.value.number == 2242 and err.value.span.line == line

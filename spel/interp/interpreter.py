@@ -325,9 +325,19 @@ class Interpreter:
             raise SpelRuntimeError(3002, f"Function {stmt.name} is not defined")
         self.call_function(fn, stmt.args, frame, stmt.span)
 
+    def condition(self, cond, frame) -> bool:
+        """The truth of a block's condition; an error in it is reported at the condition's own line (an
+        ``ElseIf`` or ``Loop While`` line, not the line that opened the block)."""
+        try:
+            return V.truth(self.eval(cond, frame))
+        except SpelRuntimeError as e:
+            if e.span is None and cond.span is not A.NOSPAN:
+                e.span = cond.span
+            raise
+
     def exec_if(self, stmt: A.If, frame):
         for cond, body in stmt.branches:
-            if V.truth(self.eval(cond, frame)):
+            if self.condition(cond, frame):
                 self.run_block(body, frame)
                 return
         if stmt.else_body is not None:
@@ -355,7 +365,7 @@ class Interpreter:
             if part is None:
                 return True
             kind, cond = part
-            c = V.truth(self.eval(cond, frame))
+            c = self.condition(cond, frame)
             return c if kind == "while" else not c
 
         try:
