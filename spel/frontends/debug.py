@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from ..errors import SpelError
-from .run import add_run_options
+from .run import add_run_options, bad_dt
 
 
 def add_parser(sub):
@@ -20,8 +20,7 @@ def debug(args) -> int:
     from ..debugger.repl import Debugger
     from ..project import open_session
 
-    if not 0 < args.dt <= 1:  # also refuses nan
-        print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
+    if bad_dt(args):
         return 2
 
     def session():

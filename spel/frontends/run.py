@@ -20,6 +20,14 @@ def add_run_options(p):
                    help="set a standard input bit before the run (repeatable), e.g. --input 8=1")
 
 
+def bad_dt(args) -> bool:
+    """True (after saying why on stderr) when ``--dt`` is not a sample period in (0, 1] s; nan is refused too."""
+    if 0 < args.dt <= 1:
+        return False
+    print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
+    return True
+
+
 def add_parser(sub):
     from ..tracetools.formats import FORMATS
 
@@ -58,8 +66,7 @@ def run(args) -> int:
     from ..tracetools.formats import NullSink, format_for, open_sink
     from ..tracetools.report import MotionReport
 
-    if not 0 < args.dt <= 1:  # also refuses nan
-        print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
+    if bad_dt(args):
         return 2
     if args.trace:
         try:

@@ -10,6 +10,8 @@ import logging
 import signal
 import sys
 
+from .run import bad_dt
+
 
 def add_parser(sub):
     p = sub.add_parser("serve", help="act as a virtual controller for RC+ Remote Ethernet clients (TCP)")
@@ -64,8 +66,7 @@ def serve(args) -> int:
 
     logging.basicConfig(stream=sys.stderr, level=logging.DEBUG if args.verbose else logging.INFO,
                         format="spel serve: %(message)s")
-    if not 0 < args.dt <= 1:  # also refuses nan
-        print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
+    if bad_dt(args):
         return 2
     if not 0 <= args.port <= 65535:
         print("spel: --port must be in 0-65535", file=sys.stderr)

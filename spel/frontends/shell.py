@@ -14,6 +14,7 @@ from pathlib import Path
 from ..errors import SpelError
 from ..debugger.repl import save_history
 from ..interp.control import TaskQuit
+from .run import bad_dt
 
 PROMPT, MORE = "> ", "... "
 HISTORY_FILE = "~/.spel_history"
@@ -38,8 +39,7 @@ def shell(args) -> int:
     from ..console import Console
     from ..points import read_pts
 
-    if not 0 < args.dt <= 1:  # also refuses nan
-        print("spel: --dt must be in (0, 1] seconds", file=sys.stderr)
+    if bad_dt(args):
         return 2
     try:
         console = Console(args.robot, dt=args.dt)

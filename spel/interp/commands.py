@@ -126,24 +126,17 @@ def _set_bit(interp, table, stmt, frame, value):
         table[bit] = 1 - value
 
 
-@command("on")
-def _on(interp, frame, stmt):
-    _set_bit(interp, interp.ctl.outputs, stmt, frame, 1)
+def _bit_setter(table_name, value):
+    def handler(interp, frame, stmt):
+        _set_bit(interp, getattr(interp.ctl, table_name), stmt, frame, value)
+
+    return handler
 
 
-@command("off")
-def _off(interp, frame, stmt):
-    _set_bit(interp, interp.ctl.outputs, stmt, frame, 0)
-
-
-@command("memon")
-def _memon(interp, frame, stmt):
-    _set_bit(interp, interp.ctl.memio, stmt, frame, 1)
-
-
-@command("memoff")
-def _memoff(interp, frame, stmt):
-    _set_bit(interp, interp.ctl.memio, stmt, frame, 0)
+# On/Off set outputs, MemOn/MemOff memory I/O: ``On bit [, time]`` (with a time: a pulse)
+for _name, _table, _value in (("on", "outputs", 1), ("off", "outputs", 0), ("memon", "memio", 1),
+                              ("memoff", "memio", 0)):
+    command(_name)(_bit_setter(_table, _value))
 
 
 def _set_port(table, port, value, width):

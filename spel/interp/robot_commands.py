@@ -140,8 +140,6 @@ def _ecpclr(interp, frame, stmt):
         interp.ctl.ecp_clear(_num(n))
 
 
-
-
 # ---- locals, base, arches, LimZ, CP, Fine, Weight, Inertia ------------------------------------------------
 def _pose_of(interp, p: Point):
     return interp.ctl.pose_in_base(p)
