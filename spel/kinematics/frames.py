@@ -182,22 +182,33 @@ def slerp(R0, R1, s):
     return slerp_between(R0, R1)[0](s)
 
 
+class Slerp:
+    """Rotations on the shortest path from R0 (s = 0) to R1 (s = 1): ``self(s)`` -> (N, 3, 3) for fractions s.
+
+    R(s) = R0 Rodrigues(k, s angle) = R0 + sin(th) R0K + (1 - cos th) R0K^2 with th = s angle (rad), K the skew
+    matrix of the unit axis k: two 3x3 products once, then per sample only scaled sums. The parts are attributes
+    (``R0``, ``R0K``, ``R0K2``, ``angle`` in rad) for the compiled CP kernel; with no rotation R0K = R0K2 = 0.
+    """
+
+    def __init__(self, R0, R0K, R0K2, angle: float):
+        self.R0, self.R0K, self.R0K2, self.angle = R0, R0K, R0K2, angle
+
+    def __call__(self, s):
+        if self.angle == 0.0:
+            return np.broadcast_to(self.R0, np.shape(s) + (3, 3)).copy()
+        th = np.asarray(s, dtype=np.float64) * self.angle
+        return self.R0 + np.sin(th)[..., None, None] * self.R0K + (1.0 - np.cos(th))[..., None, None] * self.R0K2
+
+
 def slerp_between(R0, R1):
-    """(``orient(s)`` -> rotations (N, 3, 3) from R0 to R1 as :func:`slerp`, the angle in degrees as
-    :func:`rotation_angle_deg`): the rotation between them computed once for both, and for every call."""
+    """(:class:`Slerp` from R0 to R1, as :func:`slerp`; the angle in degrees, as :func:`rotation_angle_deg`):
+    the rotation between them computed once for both."""
     R0 = np.asarray(R0, dtype=np.float64)
     rv = rotvec_from_rot(R0.T @ np.asarray(R1))
     angle = np.linalg.norm(rv)
     if angle < 1e-15:
-        return (lambda s: np.broadcast_to(R0, np.shape(s) + (3, 3)).copy()), float(np.degrees(angle))
-    # R0 (I + sin K + (1 - cos) K^2) = R0 + sin (R0 K) + (1 - cos) (R0 K^2): two 3x3 products, then per sample
-    # only scaled sums (no stack of matrix products)
+        zero = np.zeros((3, 3))
+        return Slerp(R0, zero, zero, 0.0), float(np.degrees(angle))
     K = skew(rv / angle)
     R0K = R0 @ K
-    R0K2 = R0K @ K
-
-    def orient(s):
-        th = np.asarray(s, dtype=np.float64) * angle
-        return R0 + np.sin(th)[..., None, None] * R0K + (1.0 - np.cos(th))[..., None, None] * R0K2
-
-    return orient, float(np.degrees(angle))
+    return Slerp(R0, R0K, R0K @ K, float(angle)), float(np.degrees(angle))

@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import SpelError
 from .frames import inv_pose, rot_from_axis_angle
+from .kernels import spherical_wrist_constants, spherical_wrist_path
 
 #: Below this distance (mm) from J1's axis the wrist centre is at the shoulder singularity.
 SHOULDER_EPS = 1e-6
@@ -298,6 +299,12 @@ class SphericalWristSolver(Solver):
         if len(T) == 1 and not path and self._principal_arm is not None:
             q = np.array([self._solve_one(T[0], q_ref, cfg, config)])
             return q, ~np.isnan(q).any(axis=1)
+        if path and self._principal_arm is not None:
+            k = spherical_wrist_path.compiled()
+            if k is not None:  # the same formulas in one compiled loop (spel.jit)
+                q = k(np.ascontiguousarray(T), q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
+                      cfg.wrist == "NF", self._unwrap_mask)
+                return q, ~np.isnan(q).any(axis=1)
         q = np.empty((len(T), 6))
         for a in range(0, len(T), CHUNK):  # blocks: cache-sized, and small enough for single-threaded BLAS
             q[a:a + CHUNK] = self._solve_block(T[a:a + CHUNK], q_ref, cfg, config, path)
@@ -394,6 +401,21 @@ class SphericalWristSolver(Solver):
         for j in free:
             q[j] = _nearest_turn_one(q[j], float(q_ref[j]), rng[j, 0], rng[j, 1])
         return q
+
+    @property
+    def _kernel_consts(self) -> np.ndarray:
+        c = self.__dict__.get("_kc")
+        if c is None:
+            c = self.__dict__["_kc"] = spherical_wrist_constants(self, SHOULDER_EPS, WRIST_EPS)
+        return c
+
+    @property
+    def _unwrap_mask(self) -> np.ndarray:
+        """Columns made continuous along a path (the revolute joints)."""
+        m = self.__dict__.get("_um")
+        if m is None:
+            m = self.__dict__["_um"] = ~np.asarray(self.robot.prismatic, dtype=bool)
+        return m
 
     @property
     def _v_list(self):

@@ -14,6 +14,7 @@ import numpy as np
 from ..errors import MotionError
 from ..kinematics.frames import inv_pose
 from ..kinematics.ik import Config
+from .kernels import trapezoid_samples
 
 #: A joint moving more than this (deg or mm) between two samples is a branch flip at a singularity.
 FLIP_JUMP = 30.0
@@ -94,12 +95,16 @@ class MotionRequest:
     closed: bool = False  # CVMove: a closed curve
     naxes: int = 6  # CVMove: the Curve's number of axes (2, 3, 4, 6)
 
-    def flange_from_tcp(self, T):
-        """Tool 0 poses (robot frame) for TCP poses in base coordinates."""
+    def inv_tool(self) -> np.ndarray:
+        """Tool^-1 (TCP -> flange), computed once per request (C-contiguous)."""
         inv_tool = self.__dict__.get("_inv_tool")
         if inv_tool is None:
-            inv_tool = self.__dict__["_inv_tool"] = inv_pose(self.tool)
-        F = right_mul(np.asarray(T, dtype=np.float64), inv_tool)
+            inv_tool = self.__dict__["_inv_tool"] = np.ascontiguousarray(inv_pose(self.tool))
+        return inv_tool
+
+    def flange_from_tcp(self, T):
+        """Tool 0 poses (robot frame) for TCP poses in base coordinates."""
+        F = right_mul(np.asarray(T, dtype=np.float64), self.inv_tool())
         return F if self.base is None else self.base @ F
 
     def tcp_from_joints(self, q):
@@ -168,6 +173,19 @@ def sample_times(duration: float, dt: float) -> np.ndarray:
     """Sample instants k * dt (k = 1..N) of a motion lasting ``duration``, the last one clamped to ``duration``."""
     n = int(math.ceil(duration / dt - 1e-9)) if duration > 0 else 0
     return np.minimum(np.arange(1, n + 1) * dt, duration)
+
+
+def profile_samples(prof, dt: float):
+    """(t, x): the sample instants of a motion on the time law ``prof`` (:func:`sample_times`) and the distance
+    covered at each (``prof.pos(t)``); one compiled loop when kernels are on (spel.jit)."""
+    k = trapezoid_samples.compiled()
+    if k is None:
+        t = sample_times(prof.duration, dt)
+        return t, prof.pos(t)
+    duration = prof.duration
+    n = int(math.ceil(duration / dt - 1e-9)) if duration > 0 else 0
+    return k(n, float(dt), float(duration), float(prof.distance), float(prof.peak), float(prof.t_acc),
+             float(prof.t_cruise), float(prof.a), float(prof.d))
 
 
 def check_joint_path(robot, q_start, q, dt, cp: bool):

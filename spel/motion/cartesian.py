@@ -11,10 +11,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import MotionError
-from ..kinematics.frames import inv_pose, make_pose, slerp_between
-from .base import MotionRequest, Trajectory, decel_distances, finish, left_mul, sample_times
+from ..kinematics.frames import Slerp, inv_pose, make_pose, slerp_between
+from .base import MotionRequest, Trajectory, decel_distances, finish, left_mul, profile_samples
+from .kernels import cp_poses
 from .paths import CirclePath, LinePath
 from .profiles import Trapezoid
+
+_I4 = np.eye(4)
 
 #: Below this path length (mm) a CP motion has no translation.
 MIN_LENGTH = 1e-6
@@ -62,6 +65,24 @@ def plan_cartesian(req: MotionRequest) -> Trajectory:
     return plan_cp_path(req, path, *slerp_between(R0, R1))
 
 
+def _poses(req: MotionRequest, p, s, orient, end):
+    """(TCP poses in base coordinates, Tool 0 poses in robot coordinates) of the controlled point at positions
+    p (N, 3) with rotations ``orient(s)``; with an ECP O_H_K = O_H_T (K_H_T)^-1; the last TCP pose is ``end``
+    when given. One compiled loop for a slerp when kernels are on (spel.jit), else numpy."""
+    k = cp_poses.compiled() if isinstance(orient, Slerp) else None
+    if k is not None:
+        c = np.ascontiguousarray
+        return k(c(p, dtype=np.float64), c(s, dtype=np.float64), orient.angle, c(orient.R0), c(orient.R0K),
+                 c(orient.R0K2), _I4 if req.ecp is None else c(req.ecp), req.ecp is not None,
+                 _I4 if end is None else c(end), end is not None, req.inv_tool(),
+                 _I4 if req.base is None else c(req.base), req.base is not None)
+    F = make_pose(orient(s), p)
+    tcp = left_mul(req.ecp, inv_pose(F)) if req.ecp is not None else F  # O_H_K = O_H_T (K_H_T)^-1
+    if end is not None and len(tcp):
+        tcp[-1] = end
+    return tcp, req.flange_from_tcp(tcp)
+
+
 def plan_cp_path(req: MotionRequest, path, orient, angle: float) -> Trajectory:
     """The CP time law on a path of the controlled point.
 
@@ -88,15 +109,12 @@ def plan_cp_path(req: MotionRequest, path, orient, angle: float) -> Trajectory:
 
     def joints_at(s, q_ref, last_is_target):
         p = path.at(s)
-        F = make_pose(orient(s), p)
-        tcp = left_mul(req.ecp, inv_pose(F)) if req.ecp is not None else F  # O_H_K = O_H_T (K_H_T)^-1
-        if last_is_target and len(tcp):
-            tcp[-1] = end
-        q, _ = req.robot.solver.solve(req.flange_from_tcp(tcp), q_ref, None, path=True)
+        tcp, flange = _poses(req, p, s, orient, end if last_is_target else None)
+        q, _ = req.robot.solver.solve(flange, q_ref, None, path=True)
         return q, p, tcp
 
-    t = sample_times(prof.duration, req.dt)
-    s = prof.pos(t) / total if total > 0 else np.ones_like(t)
+    t, x = profile_samples(prof, req.dt)
+    s = x / total if total > 0 else np.ones_like(t)
     if len(s):
         s[-1] = 1.0
     q, p, tcp = joints_at(s, req.q0, True)
