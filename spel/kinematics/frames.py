@@ -11,8 +11,12 @@ Functions accept a single item or a stack along the first axis where it says "(.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+#: np.degrees multiplies by this
+RAD2DEG = 180.0 / math.pi
 #: Below this |cos V| the U/V/W extraction is at gimbal lock (V = +-90 deg) and U is set to 0.
 GIMBAL_EPS = 1e-9
 
@@ -156,20 +160,22 @@ def rot_about_principal(k: int, sign: float, angle_rad):
 
 
 def rotvec_from_rot(R):
-    """Rotation vector (axis * angle, radians), shape (3,), of one rotation matrix; angle in [0, pi]."""
+    """Rotation vector (axis * angle, radians), shape (3,), of one rotation matrix; angle in [0, pi]
+    (Python floats inside: nine numbers, where numpy's per-call cost would dominate)."""
     R = np.asarray(R, dtype=np.float64)
-    c = np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)
-    angle = np.arccos(c)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+    c = min(max((r00 + r11 + r22 - 1.0) / 2.0, -1.0), 1.0)
+    angle = math.acos(c)
     if angle < 1e-12:
         return np.zeros(3)
-    if np.pi - angle < 1e-6:
+    if math.pi - angle < 1e-6:
         # Near 180 deg: axis from the symmetric part, sign fixed by the largest component.
         M = (R + np.eye(3)) / 2.0
         i = int(np.argmax(np.diag(M)))
         axis = M[:, i] / np.sqrt(max(M[i, i], 1e-300))
         return axis / np.linalg.norm(axis) * angle
-    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (2.0 * np.sin(angle))
-    return w * angle
+    k = angle / (2.0 * math.sin(angle))
+    return np.array([(r21 - r12) * k, (r02 - r20) * k, (r10 - r01) * k])
 
 
 def rotation_angle_deg(R0, R1) -> float:
@@ -204,11 +210,12 @@ def slerp_between(R0, R1):
     """(:class:`Slerp` from R0 to R1, as :func:`slerp`; the angle in degrees, as :func:`rotation_angle_deg`):
     the rotation between them computed once for both."""
     R0 = np.asarray(R0, dtype=np.float64)
-    rv = rotvec_from_rot(R0.T @ np.asarray(R1))
-    angle = np.linalg.norm(rv)
+    x, y, z = rotvec_from_rot(R0.T @ np.asarray(R1)).tolist()
+    angle = math.sqrt(x * x + y * y + z * z)
     if angle < 1e-15:
         zero = np.zeros((3, 3))
-        return Slerp(R0, zero, zero, 0.0), float(np.degrees(angle))
-    K = skew(rv / angle)
+        return Slerp(R0, zero, zero, 0.0), angle * RAD2DEG
+    x, y, z = x / angle, y / angle, z / angle
+    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])  # skew of the unit axis
     R0K = R0 @ K
-    return Slerp(R0, R0K, R0K @ K, float(angle)), float(np.degrees(angle))
+    return Slerp(R0, R0K, R0K @ K, angle), angle * RAD2DEG

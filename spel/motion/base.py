@@ -14,7 +14,7 @@ import numpy as np
 from ..errors import MotionError
 from ..kinematics.frames import inv_pose
 from ..kinematics.ik import Config
-from .kernels import trapezoid_samples
+from .kernels import joint_path_clear, trapezoid_samples
 
 #: A joint moving more than this (deg or mm) between two samples is a branch flip at a singularity.
 FLIP_JUMP = 30.0
@@ -200,7 +200,12 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     if n == 0:
         return 0, None
     lo, hi = robot.range[:, 0] - 1e-7, robot.range[:, 1] + 1e-7  # robot.out_of_range's tolerance
-    if (q >= lo).all() and (q <= hi).all():  # the common case in few operations (NaN fails these tests)
+    clear = joint_path_clear.compiled()
+    if clear is not None:  # the common case in one compiled loop
+        limit = np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9)
+        if clear(np.ascontiguousarray(q), np.asarray(q_start, dtype=np.float64), lo, hi, limit, bool(cp)):
+            return n, None
+    elif (q >= lo).all() and (q <= hi).all():  # the common case in few operations (NaN fails these tests)
         if not cp:
             return n, None
         limit = np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9)

@@ -107,3 +107,21 @@ def cp_poses(P, s, angle, R0, R0K, R0K2, ecp, has_ecp, end, has_end, inv_tool, b
                 for j in range(4):
                     fl[k, i, j] = G[i, j]
     return tcp, fl
+
+
+@kernel
+def joint_path_clear(q, q_start, lo, hi, limit, cp):
+    """True when every sample of a joint path (N, n) is inside [lo, hi] (NaN is not) and, on a CP path
+    (``cp``), no joint moves more than ``limit`` (n,) from the sample before it (the first from ``q_start``):
+    the common case of ``check_joint_path`` in one loop."""
+    n, m = q.shape
+    for k in range(n):
+        for j in range(m):
+            v = q[k, j]
+            if not (v >= lo[j] and v <= hi[j]):
+                return False
+            if cp:
+                prev = q_start[j] if k == 0 else q[k - 1, j]
+                if not abs(v - prev) <= limit[j]:
+                    return False
+    return True

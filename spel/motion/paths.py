@@ -4,6 +4,7 @@
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,22 +43,28 @@ class CirclePath:
 
     @staticmethod
     def through(p0, p_mid, p_end) -> "CirclePath":
-        p0, p1, p2 = (np.asarray(p, dtype=np.float64) for p in (p0, p_mid, p_end))
-        a, b = p1 - p0, p2 - p0
-        if min(np.linalg.norm(a), np.linalg.norm(b), np.linalg.norm(p2 - p1)) < MIN_CHORD:
+        """The arc from p0 through p_mid to p_end (3-vectors, mm): the circumcentre in Python floats (a handful
+        of 3-vector operations, where numpy's per-call cost would dominate)."""
+        P0, P1, P2 = (tuple(float(v) for v in p) for p in (p0, p_mid, p_end))
+        a, b = _sub(P1, P0), _sub(P2, P0)
+        na, nb = _norm(a), _norm(b)
+        if min(na, nb, _norm(_sub(P2, P1))) < MIN_CHORD:
             raise MotionError(4013, "Arc points coincide: the circle is not defined")
-        n = np.cross(a, b)
-        nn = np.linalg.norm(n)
-        if nn / (np.linalg.norm(a) * np.linalg.norm(b)) < MAX_COLINEAR_SIN:
+        n = _cross(a, b)
+        nn = _norm(n)
+        if nn / (na * nb) < MAX_COLINEAR_SIN:
             raise MotionError(4013, "Arc points are collinear: the circle is not defined")
         # circumcentre of the triangle p0 p1 p2 (n = a x b, not yet normalised)
-        center = p0 + ((a @ a) * np.cross(b, n) + (b @ b) * np.cross(n, a)) / (2.0 * nn * nn)
-        n = n / nn
-        r = float(np.linalg.norm(p0 - center))
-        e1 = (p0 - center) / r
-        e2 = np.cross(n, e1)
-        ang_end = _angle(p2 - center, e1, e2)
-        return CirclePath(center, r, e1, e2, ang_end)
+        aa, bb, den = _dot(a, a), _dot(b, b), 2.0 * nn * nn
+        bn, na_ = _cross(b, n), _cross(n, a)
+        center = tuple(P0[i] + (aa * bn[i] + bb * na_[i]) / den for i in range(3))
+        n = tuple(v / nn for v in n)
+        d0 = _sub(P0, center)
+        r = _norm(d0)
+        e1 = tuple(v / r for v in d0)
+        e2 = _cross(n, e1)
+        ang_end = _angle(_sub(P2, center), e1, e2)
+        return CirclePath(np.array(center), r, np.array(e1), np.array(e2), ang_end)
 
     @property
     def length(self) -> float:
@@ -71,7 +78,23 @@ class CirclePath:
         return _angle(np.asarray(p) - self.center, self.e1, self.e2) / self.angle
 
 
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _dot(a, b) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _norm(a) -> float:
+    return math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+
+
 def _angle(v, e1, e2) -> float:
     """Angle of v from e1 towards e2, in [0, 2 pi)."""
-    a = float(np.arctan2(v @ e2, v @ e1))
-    return a if a >= 0 else a + 2 * np.pi
+    a = math.atan2(float(_dot(v, e2)), float(_dot(v, e1)))
+    return a if a >= 0 else a + 2 * math.pi
