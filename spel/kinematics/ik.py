@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import SpelError
 from .frames import inv_pose, rot_from_axis_angle
-from .kernels import spherical_wrist_constants, spherical_wrist_path
+from .kernels import spherical_wrist_constants, spherical_wrist_path, spherical_wrist_target
 
 #: Below this distance (mm) from J1's axis the wrist centre is at the shoulder singularity.
 SHOULDER_EPS = 1e-6
@@ -297,7 +297,16 @@ class SphericalWristSolver(Solver):
         q_ref = np.asarray(q_ref, dtype=np.float64)
         cfg = (config or Config()).merged(self.config_of_cached(q_ref))
         if len(T) == 1 and not path and self._principal_arm is not None:
-            q = np.array([self._solve_one(T[0], q_ref, cfg, config)])
+            k = spherical_wrist_target.compiled()
+            if k is not None:  # the formulas of _solve_one compiled (spel.jit)
+                j4f = None if config is None else config.j4f
+                j6f = None if config is None else config.j6f
+                rng = self._range_cols
+                q = k(np.ascontiguousarray(T), q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
+                      cfg.wrist == "NF", j4f or 0, j4f is not None, j6f or 0, j6f is not None, rng[0], rng[1],
+                      self._unwrap_mask)[None]
+            else:
+                q = np.array([self._solve_one(T[0], q_ref, cfg, config)])
             return q, ~np.isnan(q).any(axis=1)
         if path and self._principal_arm is not None:
             k = spherical_wrist_path.compiled()
@@ -408,6 +417,15 @@ class SphericalWristSolver(Solver):
         if c is None:
             c = self.__dict__["_kc"] = spherical_wrist_constants(self, SHOULDER_EPS, WRIST_EPS)
         return c
+
+    @property
+    def _range_cols(self):
+        """(lower, upper) joint limits as two contiguous arrays."""
+        r = self.__dict__.get("_rc")
+        if r is None:
+            r = self.__dict__["_rc"] = (np.ascontiguousarray(self.robot.range[:, 0]),
+                                        np.ascontiguousarray(self.robot.range[:, 1]))
+        return r
 
     @property
     def _unwrap_mask(self) -> np.ndarray:

@@ -22,6 +22,7 @@ import numpy as np
 from ..errors import SpelError
 from . import units
 from .frames import rot_from_axis_angle
+from .kernels import chain_fk
 
 ROBOT_IDS = ("cx4", "gx8", "ur5")
 
@@ -67,12 +68,29 @@ class RobotModel:
     def fk(self, q) -> np.ndarray:
         """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units.
 
-        One joint vector goes through Pinocchio (a microsecond in C++); a stack of them through a vectorised
-        numpy product of the same placements (:meth:`fk_batch`). Both agree to ~1e-12 mm (tests)."""
+        With kernels on (spel.jit) one compiled loop over the samples (``kernels.chain_fk``); else one joint
+        vector goes through Pinocchio and a stack of them through a vectorised numpy product of the same
+        placements (:meth:`fk_batch`). All agree to ~1e-12 mm (tests)."""
         q = np.asarray(q, dtype=np.float64)
+        k = chain_fk.compiled()
+        if k is not None:  # one compiled loop (spel.jit), for one joint vector or many
+            shape = q.shape[:-1]
+            return k(np.ascontiguousarray(q.reshape(-1, self.n)), *self._fk_kernel_args).reshape(shape + (4, 4))
         if q.ndim == 1:
             return self.fk_pinocchio(q)
         return self.fk_batch(q)
+
+    @cached_property
+    def _fk_kernel_args(self):
+        """The chain as contiguous arrays for the compiled FK (``kernels.chain_fk``)."""
+        c = self.chain
+        principal = np.array([-1 if p is None else p[0] for p in self._principal], dtype=np.int64)
+        return (np.ascontiguousarray(units.joint_scale(self.prismatic)),
+                np.ascontiguousarray([M[:3, :3] for M in c.placements], dtype=np.float64),
+                np.ascontiguousarray([M[:3, 3] for M in c.placements], dtype=np.float64),
+                np.ascontiguousarray(c.axes, dtype=np.float64), np.ascontiguousarray(self.prismatic, dtype=bool),
+                principal, np.ascontiguousarray(c.tip[:3, :3]), np.ascontiguousarray(c.tip[:3, 3]),
+                units.MM_PER_M)
 
     def fk_batch(self, q) -> np.ndarray:
         """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units (vectorised numpy).

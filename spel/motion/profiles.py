@@ -89,11 +89,12 @@ def normalised_ptp(delta, vmax, amax, dmax) -> Trapezoid:
     Each joint j may not exceed ``vmax[j]``, ``amax[j]``, ``dmax[j]``; with q(t) = q0 + delta * s(t) the most
     restrictive joint (the lead axis) sets each limit of s: v_s = min(vmax/|delta|), a_s, d_s likewise.
     """
-    delta = np.abs(np.asarray(delta, dtype=np.float64))
-    moving = delta > 1e-12
-    if not moving.any():
+    vs = as_ = ds = math.inf
+    for d, v, a, de in zip(np.asarray(delta, dtype=np.float64).tolist(), np.asarray(vmax).tolist(),
+                           np.asarray(amax).tolist(), np.asarray(dmax).tolist()):
+        d = abs(d)
+        if d > 1e-12:  # moving (Python floats: a handful of joints, where numpy's per-call cost would dominate)
+            vs, as_, ds = min(vs, v / d), min(as_, a / d), min(ds, de / d)
+    if vs == math.inf:
         return Trapezoid(0.0, 1.0, 1.0, 1.0)
-    vs = float(np.min(np.asarray(vmax)[moving] / delta[moving]))
-    as_ = float(np.min(np.asarray(amax)[moving] / delta[moving]))
-    ds = float(np.min(np.asarray(dmax)[moving] / delta[moving]))
     return Trapezoid(1.0, vs, as_, ds)

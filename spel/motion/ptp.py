@@ -3,10 +3,13 @@ on one normalised trapezoid, all starting and stopping together; the lead axis r
 speed (docs/semantics.md, "PTP time law")."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..errors import MotionError
-from .base import MotionRequest, Trajectory, check_joint_path, finish, joint_stop, sample_times
+from .base import MotionRequest, Trajectory, check_joint_path, finish, joint_stop, profile_samples
+from .kernels import ptp_samples
 from .profiles import normalised_ptp
 
 
@@ -30,16 +33,12 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
     delta = q1 - req.q0
     dmax = r.amax * sp.decel / 100.0
     prof = normalised_ptp(delta, r.vmax * sp.speed / 100.0, r.amax * sp.accel / 100.0, dmax)
-    t = sample_times(prof.duration, req.dt)
-    s = prof.pos(t)
-    if len(s):
-        s[-1] = 1.0
-    q = req.q0 + np.outer(s, delta)
-    if len(q):
-        q[-1] = q1  # exactly the target (q0 + (q1 - q0) may differ from q1 in the last bit)
+    t, s = profile_samples(prof, req.dt)
+    q = _interpolate(s, req.q0, q1, delta)
     p0 = req.tcp_from_joints(req.q0)[:3, 3]
     p1 = req.tcp_from_joints(q1)[:3, 3]
-    chord = float(np.linalg.norm(p1 - p0))
+    dx, dy, dz = (p1 - p0).tolist()
+    chord = math.sqrt(dx * dx + dy * dy + dz * dz)
     q_start = req.q0.copy()
 
     def stop(k_idx):
@@ -47,6 +46,20 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
 
     return finish(q, req.q0, r, req.dt, cp=False, duration=prof.duration, decel_start=prof.decel_start,
                   progress=s.copy(), travel=s * chord, stop=stop, length=chord)
+
+
+def _interpolate(s, q0, q1, delta):
+    """Joint samples q0 + s delta (N, n), the last exactly q1 (q0 + (q1 - q0) may differ from q1 in the last
+    bit); s[-1] is set to 1. One compiled loop when kernels are on (spel.jit)."""
+    k = ptp_samples.compiled()
+    if k is not None:
+        return k(s, q0, q1)
+    if len(s):
+        s[-1] = 1.0
+    q = q0 + np.outer(s, delta)
+    if len(q):
+        q[-1] = q1
+    return q
 
 
 def plan_ptp(req: MotionRequest) -> Trajectory:
