@@ -15,8 +15,9 @@ import math
 
 import numpy as np
 
-#: np.degrees multiplies by this
+#: np.degrees / np.radians multiply by these
 RAD2DEG = 180.0 / math.pi
+DEG2RAD = math.pi / 180.0
 #: Below this |cos V| the U/V/W extraction is at gimbal lock (V = +-90 deg) and U is set to 0.
 GIMBAL_EPS = 1e-9
 
@@ -76,6 +77,13 @@ def uvw_from_rot(R):
 
 def pose_from_xyzuvw(x, y, z, u=0.0, v=0.0, w=0.0):
     """4x4 pose (mm) from X, Y, Z (mm) and U, V, W (deg); broadcasts to (..., 4, 4)."""
+    if all(isinstance(a, (int, float)) for a in (x, y, z, u, v, w)):  # one pose: Python floats
+        u, v, w = u * DEG2RAD, v * DEG2RAD, w * DEG2RAD
+        cu, su, cv, sv, cw, sw = math.cos(u), math.sin(u), math.cos(v), math.sin(v), math.cos(w), math.sin(w)
+        return np.array([[cu * cv, cu * sv * sw - su * cw, cu * sv * cw + su * sw, x],
+                         [su * cv, su * sv * sw + cu * cw, su * sv * cw - cu * sw, y],
+                         [-sv, cv * sw, cv * cw, z],
+                         [0.0, 0.0, 0.0, 1.0]], dtype=np.float64)
     R = rot_from_uvw(u, v, w)
     T = np.zeros(R.shape[:-2] + (4, 4))
     T[..., :3, :3] = R

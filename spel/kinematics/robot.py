@@ -72,6 +72,18 @@ class RobotModel:
         vector goes through Pinocchio and a stack of them through a vectorised numpy product of the same
         placements (:meth:`fk_batch`). All agree to ~1e-12 mm (tests)."""
         q = np.asarray(q, dtype=np.float64)
+        if q.ndim == 1:  # one joint vector: remembered for the last few (each motion asks its start again)
+            key = (q.tobytes(), chain_fk.compiled() is None)  # (the two ways agree to ~1e-12, not to the bit)
+            cache = self.__dict__.setdefault("_fk_cache", {})
+            T = cache.get(key)
+            if T is None:
+                if len(cache) >= 64:
+                    cache.clear()
+                T = cache[key] = self._fk(q)
+            return T.copy()
+        return self._fk(q)
+
+    def _fk(self, q):
         k = chain_fk.compiled()
         if k is not None:  # one compiled loop (spel.jit), for one joint vector or many
             shape = q.shape[:-1]

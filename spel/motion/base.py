@@ -188,6 +188,19 @@ def profile_samples(prof, dt: float):
              float(prof.t_cruise), float(prof.a), float(prof.d))
 
 
+def _path_limits(robot, dt: float):
+    """(lower, upper, step limit) of the joint path checks: the range with ``robot.out_of_range``'s tolerance,
+    and the most a joint may move in one sample of a CP path; computed once per robot and dt."""
+    cache = robot.__dict__.setdefault("_path_limit_cache", {})
+    key = (id(robot.range), id(robot.vmax), float(dt))
+    out = cache.get(key)
+    if out is None:
+        out = cache[key] = (np.ascontiguousarray(robot.range[:, 0] - 1e-7),
+                            np.ascontiguousarray(robot.range[:, 1] + 1e-7),
+                            np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9))
+    return out
+
+
 def check_joint_path(robot, q_start, q, dt, cp: bool):
     """First refusal along a joint path (samples (N, n) after ``q_start``): (index, MotionError) or (N, None).
 
@@ -199,16 +212,14 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     n = len(q)
     if n == 0:
         return 0, None
-    lo, hi = robot.range[:, 0] - 1e-7, robot.range[:, 1] + 1e-7  # robot.out_of_range's tolerance
+    lo, hi, limit = _path_limits(robot, dt)
     clear = joint_path_clear.compiled()
     if clear is not None:  # the common case in one compiled loop
-        limit = np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9)
         if clear(np.ascontiguousarray(q), np.asarray(q_start, dtype=np.float64), lo, hi, limit, bool(cp)):
             return n, None
     elif (q >= lo).all() and (q <= hi).all():  # the common case in few operations (NaN fails these tests)
         if not cp:
             return n, None
-        limit = np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9)
         if (np.abs(np.diff(q, axis=0, prepend=np.asarray(q_start)[None, :])) <= limit).all():
             return n, None
     bad_nan = np.isnan(q).any(axis=1)

@@ -8,14 +8,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 
 
 @dataclass(frozen=True)
 class Trapezoid:
-    """(The derived times and peak are computed once per profile: ``cached_property`` on a frozen dataclass.)"""
+    """(The derived times and peak, ``peak``, ``t_acc``, ``t_dec``, ``t_cruise``, ``duration`` and
+    ``decel_start``, are computed once, in Python floats, when the profile is made.)"""
 
     distance: float
     v: float
@@ -23,41 +23,19 @@ class Trapezoid:
     d: float
 
     def __post_init__(self):
-        if self.distance < 0 or self.v <= 0 or self.a <= 0 or self.d <= 0:
+        L, v, a, d = float(self.distance), float(self.v), float(self.a), float(self.d)
+        if L < 0 or v <= 0 or a <= 0 or d <= 0:
             raise ValueError(f"Expected distance >= 0 and positive v, a, d, got {self}")
-
-    @cached_property
-    def peak(self) -> float:
-        """Highest speed reached: v, or the triangle's peak sqrt(2 L a d / (a + d))."""
-        tri = math.sqrt(2.0 * self.distance * self.a * self.d / (self.a + self.d))
-        return min(self.v, tri)
-
-    @cached_property
-    def t_acc(self) -> float:
-        return self.peak / self.a
-
-    @cached_property
-    def t_dec(self) -> float:
-        return self.peak / self.d
-
-    @cached_property
-    def t_cruise(self) -> float:
-        vp = self.peak
-        if vp <= 0:
-            return 0.0
-        cruise = self.distance - vp * vp / (2 * self.a) - vp * vp / (2 * self.d)
-        return max(cruise, 0.0) / vp
-
-    @cached_property
-    def duration(self) -> float:
-        if self.distance == 0:
-            return 0.0
-        return self.t_acc + self.t_cruise + self.t_dec
-
-    @cached_property
-    def decel_start(self) -> float:
-        """Time at which deceleration begins (where a CP motion hands over to the next one)."""
-        return self.t_acc + self.t_cruise
+        # highest speed reached: v, or the triangle's peak sqrt(2 L a d / (a + d))
+        vp = min(v, math.sqrt(2.0 * L * a * d / (a + d)))
+        t_acc, t_dec = vp / a, vp / d
+        t_cruise = max(L - vp * vp / (2 * a) - vp * vp / (2 * d), 0.0) / vp if vp > 0 else 0.0
+        derived = dict(peak=vp, t_acc=t_acc, t_dec=t_dec, t_cruise=t_cruise,
+                       duration=0.0 if L == 0 else t_acc + t_cruise + t_dec,
+                       # when deceleration begins (where a CP motion hands over to the next one)
+                       decel_start=t_acc + t_cruise)
+        for name, value in derived.items():
+            object.__setattr__(self, name, value)
 
     def pos(self, t):
         t = np.minimum(np.maximum(np.asarray(t, dtype=np.float64), 0.0), self.duration)  # = np.clip
@@ -90,11 +68,15 @@ def normalised_ptp(delta, vmax, amax, dmax) -> Trapezoid:
     restrictive joint (the lead axis) sets each limit of s: v_s = min(vmax/|delta|), a_s, d_s likewise.
     """
     vs = as_ = ds = math.inf
-    for d, v, a, de in zip(np.asarray(delta, dtype=np.float64).tolist(), np.asarray(vmax).tolist(),
-                           np.asarray(amax).tolist(), np.asarray(dmax).tolist()):
+    for d, v, a, de in zip(np.asarray(delta, dtype=np.float64).tolist(), _floats(vmax), _floats(amax),
+                           _floats(dmax)):
         d = abs(d)
         if d > 1e-12:  # moving (Python floats: a handful of joints, where numpy's per-call cost would dominate)
             vs, as_, ds = min(vs, v / d), min(as_, a / d), min(ds, de / d)
     if vs == math.inf:
         return Trapezoid(0.0, 1.0, 1.0, 1.0)
     return Trapezoid(1.0, vs, as_, ds)
+
+
+def _floats(x) -> list:
+    return x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
