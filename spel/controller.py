@@ -393,8 +393,8 @@ class Controller:
             return
         q, lines, mot = self._fq[:n], self._fline[:n], self._fmotion[:n]
         if self.trace is not None:
-            cut = np.nonzero((np.diff(lines) != 0) | (np.diff(mot) != 0))[0] + 1
-            for a, b in zip(np.r_[0, cut], np.r_[cut, n]):
+            cut = (np.nonzero((np.diff(lines) != 0) | (np.diff(mot) != 0))[0] + 1).tolist()
+            for a, b in zip([0] + cut, cut + [n]):
                 ticks = np.arange(self.tick + 1 + a, self.tick + 1 + b)
                 m = int(mot[a])
                 self.trace.append(ticks, int(lines[a]), q[a:b], self._future_pose_columns(q, a, b),

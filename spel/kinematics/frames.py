@@ -15,6 +15,8 @@ import math
 
 import numpy as np
 
+from .kernels import xyzuvw_of
+
 #: np.degrees / np.radians multiply by these
 RAD2DEG = 180.0 / math.pi
 DEG2RAD = math.pi / 180.0
@@ -97,6 +99,9 @@ def pose_from_xyzuvw(x, y, z, u=0.0, v=0.0, w=0.0):
 def xyzuvw_from_pose(T):
     """(..., 6) array of X, Y, Z (mm), U, V, W (deg) from poses (..., 4, 4)."""
     T = np.asarray(T, dtype=np.float64)
+    k = xyzuvw_of.compiled() if T.ndim == 3 else None
+    if k is not None:  # a stack of poses: one compiled loop (spel.jit)
+        return k(np.ascontiguousarray(T), GIMBAL_EPS)
     return np.concatenate([T[..., :3, 3], uvw_from_rot(T[..., :3, :3])], axis=-1)
 
 

@@ -203,11 +203,12 @@ def spherical_wrist_target(T, q_ref, c, hand_r, elbow_a, wrist_nf, j4f, has_j4f,
 
 
 @kernel
-def chain_fk(q, scale, Mr, Mt, axes, prismatic, principal, tipR, tipt, mm_per_m):
+def chain_fk(q, scale, Mr, ident, Mt, axes, prismatic, principal, tipR, tipt, mm_per_m):
     """Tool 0 poses (N, 4, 4) in mm of a serial chain for joints q (N, n) in SPEL units, as
-    ``RobotModel.fk_batch``: ``scale`` (n,) SPEL -> SI units, per joint the placement rotation ``Mr`` (n, 3, 3)
-    and translation ``Mt`` (n, 3) in m in its parent, unit axis ``axes`` (n, 3), ``principal`` (n,) the index
-    k of an axis that is exactly +-e_k (turned as two columns of R) or -1 (Rodrigues); then the tip frame."""
+    ``RobotModel.fk_batch``: ``scale`` (n,) SPEL -> SI units; per joint the placement rotation ``Mr``
+    (n, 3, 3) (skipped where ``ident`` (n,) says it is the identity) and translation ``Mt`` (n, 3) in m in its
+    parent, the unit axis ``axes`` (n, 3), and ``principal`` (n,): the index k of an axis that is exactly +-e_k
+    (turned as two columns of R) or -1 (Rodrigues); then the tip frame."""
     ns, n = q.shape
     T = np.zeros((ns, 4, 4))
     R = np.empty((3, 3))
@@ -222,11 +223,12 @@ def chain_fk(q, scale, Mr, Mt, axes, prismatic, principal, tipR, tipt, mm_per_m)
             p0 += R[0, 0] * t0 + R[0, 1] * t1 + R[0, 2] * t2
             p1 += R[1, 0] * t0 + R[1, 1] * t1 + R[1, 2] * t2
             p2 += R[2, 0] * t0 + R[2, 1] * t1 + R[2, 2] * t2
-            for r in range(3):
-                x0, x1, x2 = R[r, 0], R[r, 1], R[r, 2]
-                for cidx in range(3):
-                    W[r, cidx] = x0 * Mr[i, 0, cidx] + x1 * Mr[i, 1, cidx] + x2 * Mr[i, 2, cidx]
-            R[:, :] = W
+            if not ident[i]:
+                for r in range(3):
+                    x0, x1, x2 = R[r, 0], R[r, 1], R[r, 2]
+                    for cidx in range(3):
+                        W[r, cidx] = x0 * Mr[i, 0, cidx] + x1 * Mr[i, 1, cidx] + x2 * Mr[i, 2, cidx]
+                R[:, :] = W
             qi = q[k, i] * scale[i]
             a0, a1, a2 = axes[i, 0], axes[i, 1], axes[i, 2]
             if prismatic[i]:
@@ -275,4 +277,23 @@ def spherical_wrist_constants(solver, shoulder_eps: float, wrist_eps: float) -> 
             ps1, t2, t3, solver.sigma6, *solver.B.ravel(), *solver._R0tB.ravel(), shoulder_eps, wrist_eps]
     out = np.array(vals, dtype=np.float64)
     assert len(out) == len(SW_LAYOUT)
+    return out
+
+
+@kernel
+def xyzuvw_of(T, gimbal_eps):
+    """(N, 6) X, Y, Z (mm), U, V, W (deg) of poses T (N, 4, 4), as ``frames.xyzuvw_from_pose``: V in
+    [-90, 90]; at gimbal lock (|cos V| < ``gimbal_eps``) U = 0 and W carries the rotation; -0.0 becomes 0.0."""
+    n = T.shape[0]
+    out = np.empty((n, 6))
+    for k in range(n):
+        out[k, 0], out[k, 1], out[k, 2] = T[k, 0, 3], T[k, 1, 3], T[k, 2, 3]
+        v = math.asin(min(max(-T[k, 2, 0], -1.0), 1.0))
+        if math.hypot(T[k, 0, 0], T[k, 1, 0]) < gimbal_eps:
+            u = 0.0
+            w = math.atan2(-T[k, 1, 2], T[k, 1, 1])
+        else:
+            u = math.atan2(T[k, 1, 0], T[k, 0, 0])
+            w = math.atan2(T[k, 2, 1], T[k, 2, 2])
+        out[k, 3], out[k, 4], out[k, 5] = u * RAD2DEG + 0.0, v * RAD2DEG + 0.0, w * RAD2DEG + 0.0
     return out

@@ -99,6 +99,7 @@ class RobotModel:
         principal = np.array([-1 if p is None else p[0] for p in self._principal], dtype=np.int64)
         return (np.ascontiguousarray(units.joint_scale(self.prismatic)),
                 np.ascontiguousarray([M[:3, :3] for M in c.placements], dtype=np.float64),
+                np.array([ident for _, _, ident in self._placements], dtype=bool),
                 np.ascontiguousarray([M[:3, 3] for M in c.placements], dtype=np.float64),
                 np.ascontiguousarray(c.axes, dtype=np.float64), np.ascontiguousarray(self.prismatic, dtype=bool),
                 principal, np.ascontiguousarray(c.tip[:3, :3]), np.ascontiguousarray(c.tip[:3, 3]),
