@@ -99,9 +99,10 @@ def pose_from_xyzuvw(x, y, z, u=0.0, v=0.0, w=0.0):
 def xyzuvw_from_pose(T):
     """(..., 6) array of X, Y, Z (mm), U, V, W (deg) from poses (..., 4, 4)."""
     T = np.asarray(T, dtype=np.float64)
-    k = xyzuvw_of.compiled() if T.ndim == 3 else None
-    if k is not None:  # a stack of poses: one compiled loop (spel.jit)
-        return k(np.ascontiguousarray(T), GIMBAL_EPS)
+    if T.ndim == 3:  # a stack of poses: one compiled loop (spel.native) when the kernels are on
+        out = xyzuvw_of(T, GIMBAL_EPS)
+        if out is not None:
+            return out
     return np.concatenate([T[..., :3, 3], uvw_from_rot(T[..., :3, :3])], axis=-1)
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import SpelError
 from .frames import inv_pose, rot_from_axis_angle
-from .kernels import spherical_wrist_constants, spherical_wrist_path, spherical_wrist_target
+from .kernels import _mask, spherical_wrist_constants, spherical_wrist_path, spherical_wrist_target
 
 #: Below this distance (mm) from J1's axis the wrist centre is at the shoulder singularity.
 SHOULDER_EPS = 1e-6
@@ -297,22 +297,17 @@ class SphericalWristSolver(Solver):
         q_ref = np.asarray(q_ref, dtype=np.float64)
         cfg = (config or Config()).merged(self.config_of_cached(q_ref))
         if len(T) == 1 and not path and self._principal_arm is not None:
-            k = spherical_wrist_target.compiled()
-            if k is not None:  # the formulas of _solve_one compiled (spel.jit)
-                j4f = None if config is None else config.j4f
-                j6f = None if config is None else config.j6f
-                rng = self._range_cols
-                q = k(np.ascontiguousarray(T), q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
-                      cfg.wrist == "NF", j4f or 0, j4f is not None, j6f or 0, j6f is not None, rng[0], rng[1],
-                      self._unwrap_mask)[None]
-            else:
-                q = np.array([self._solve_one(T[0], q_ref, cfg, config)])
+            lo, hi = self._range_cols
+            q = spherical_wrist_target(T[0], q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
+                                       cfg.wrist == "NF", None if config is None else config.j4f,
+                                       None if config is None else config.j6f, lo, hi, self._revolute_mask)
+            # (the formulas of _solve_one compiled, spel.native; None when the kernels are off)
+            q = np.array([self._solve_one(T[0], q_ref, cfg, config)]) if q is None else q[None]
             return q, ~np.isnan(q).any(axis=1)
         if path and self._principal_arm is not None:
-            k = spherical_wrist_path.compiled()
-            if k is not None:  # the same formulas in one compiled loop (spel.jit)
-                q = k(np.ascontiguousarray(T), q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
-                      cfg.wrist == "NF", self._unwrap_mask)
+            q = spherical_wrist_path(T, q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
+                                     cfg.wrist == "NF", self._revolute_mask)
+            if q is not None:  # the same formulas in one compiled loop (spel.native)
                 return q, ~np.isnan(q).any(axis=1)
         q = np.empty((len(T), 6))
         for a in range(0, len(T), CHUNK):  # blocks: cache-sized, and small enough for single-threaded BLAS
@@ -428,11 +423,11 @@ class SphericalWristSolver(Solver):
         return r
 
     @property
-    def _unwrap_mask(self) -> np.ndarray:
-        """Columns made continuous along a path (the revolute joints)."""
+    def _revolute_mask(self) -> int:
+        """Bit j set for each revolute joint (turned, and made continuous along a path, by the kernels)."""
         m = self.__dict__.get("_um")
         if m is None:
-            m = self.__dict__["_um"] = ~np.asarray(self.robot.prismatic, dtype=bool)
+            m = self.__dict__["_um"] = _mask(~np.asarray(self.robot.prismatic, dtype=bool))
         return m
 
     @property

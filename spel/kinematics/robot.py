@@ -22,7 +22,8 @@ import numpy as np
 from ..errors import SpelError
 from . import units
 from .frames import rot_from_axis_angle
-from .kernels import chain_fk
+from .. import native
+from .kernels import _mask, chain_fk
 
 ROBOT_IDS = ("cx4", "gx8", "ur5")
 
@@ -68,12 +69,12 @@ class RobotModel:
     def fk(self, q) -> np.ndarray:
         """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units.
 
-        With kernels on (spel.jit) one compiled loop over the samples (``kernels.chain_fk``); else one joint
+        With the compiled kernels (spel.native) one loop over the samples (``kernels.chain_fk``); else one joint
         vector goes through Pinocchio and a stack of them through a vectorised numpy product of the same
         placements (:meth:`fk_batch`). All agree to ~1e-12 mm (tests)."""
         q = np.asarray(q, dtype=np.float64)
         if q.ndim == 1:  # one joint vector: remembered for the last few (each motion asks its start again)
-            key = (q.tobytes(), chain_fk.compiled() is None)  # (the two ways agree to ~1e-12, not to the bit)
+            key = (q.tobytes(), native.kernels() is None)  # (the two ways agree to ~1e-12, not to the bit)
             cache = self.__dict__.setdefault("_fk_cache", {})
             T = cache.get(key)
             if T is None:
@@ -84,26 +85,26 @@ class RobotModel:
         return self._fk(q)
 
     def _fk(self, q):
-        k = chain_fk.compiled()
-        if k is not None:  # one compiled loop (spel.jit), for one joint vector or many
-            shape = q.shape[:-1]
-            return k(np.ascontiguousarray(q.reshape(-1, self.n)), *self._fk_kernel_args).reshape(shape + (4, 4))
+        T = chain_fk(q.reshape(-1, self.n), self._fk_kernel_args)  # one compiled loop (spel.native), or None
+        if T is not None:
+            return T.reshape(q.shape[:-1] + (4, 4))
         if q.ndim == 1:
             return self.fk_pinocchio(q)
         return self.fk_batch(q)
 
     @cached_property
     def _fk_kernel_args(self):
-        """The chain as contiguous arrays for the compiled FK (``kernels.chain_fk``)."""
+        """The chain as the compiled FK takes it (``kernels.chain_fk``): joint count, SPEL -> SI scale, placement
+        rotations, identity-placement bits, translations, axes, prismatic bits, principal axis index (or -1),
+        tip rotation and translation, mm per m."""
         c = self.chain
-        principal = np.array([-1 if p is None else p[0] for p in self._principal], dtype=np.int64)
-        return (np.ascontiguousarray(units.joint_scale(self.prismatic)),
-                np.ascontiguousarray([M[:3, :3] for M in c.placements], dtype=np.float64),
-                np.array([ident for _, _, ident in self._placements], dtype=bool),
-                np.ascontiguousarray([M[:3, 3] for M in c.placements], dtype=np.float64),
-                np.ascontiguousarray(c.axes, dtype=np.float64), np.ascontiguousarray(self.prismatic, dtype=bool),
-                principal, np.ascontiguousarray(c.tip[:3, :3]), np.ascontiguousarray(c.tip[:3, 3]),
-                units.MM_PER_M)
+        c64 = np.ascontiguousarray
+        return (self.n, c64(units.joint_scale(self.prismatic), dtype=np.float64),
+                c64([M[:3, :3] for M in c.placements], dtype=np.float64),
+                _mask([ident for _, _, ident in self._placements]),
+                c64([M[:3, 3] for M in c.placements], dtype=np.float64), c64(c.axes, dtype=np.float64),
+                _mask(self.prismatic), np.array([-1 if p is None else p[0] for p in self._principal], dtype=np.int64),
+                c64(c.tip[:3, :3], dtype=np.float64), c64(c.tip[:3, 3], dtype=np.float64), units.MM_PER_M)
 
     def fk_batch(self, q) -> np.ndarray:
         """Tool 0 poses (..., 4, 4) in mm for joints (..., n) in SPEL units (vectorised numpy).

@@ -177,15 +177,12 @@ def sample_times(duration: float, dt: float) -> np.ndarray:
 
 def profile_samples(prof, dt: float):
     """(t, x): the sample instants of a motion on the time law ``prof`` (:func:`sample_times`) and the distance
-    covered at each (``prof.pos(t)``); one compiled loop when kernels are on (spel.jit)."""
-    k = trapezoid_samples.compiled()
-    if k is None:
+    covered at each (``prof.pos(t)``); one compiled loop when the kernels are on (spel.native)."""
+    out = trapezoid_samples(prof, dt)
+    if out is None:
         t = sample_times(prof.duration, dt)
         return t, prof.pos(t)
-    duration = prof.duration
-    n = int(math.ceil(duration / dt - 1e-9)) if duration > 0 else 0
-    return k(n, float(dt), float(duration), float(prof.distance), float(prof.peak), float(prof.t_acc),
-             float(prof.t_cruise), float(prof.a), float(prof.d))
+    return out
 
 
 def _path_limits(robot, dt: float):
@@ -213,11 +210,11 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     if n == 0:
         return 0, None
     lo, hi, limit = _path_limits(robot, dt)
-    clear = joint_path_clear.compiled()
-    if clear is not None:  # the common case in one compiled loop
-        if clear(np.ascontiguousarray(q), np.asarray(q_start, dtype=np.float64), lo, hi, limit, bool(cp)):
-            return n, None
-    elif (q >= lo).all() and (q <= hi).all():  # the common case in few operations (NaN fails these tests)
+    clear = joint_path_clear(q, q_start, lo, hi, limit, cp)  # the common case in one compiled loop, or None
+    if clear:
+        return n, None
+    if clear is None and (q >= lo).all() and (q <= hi).all():  # numpy: the common case in few operations
+        # (NaN fails these tests)
         if not cp:
             return n, None
         if (np.abs(np.diff(q, axis=0, prepend=np.asarray(q_start)[None, :])) <= limit).all():

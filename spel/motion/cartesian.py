@@ -17,8 +17,6 @@ from .kernels import cp_poses
 from .paths import CirclePath, LinePath
 from .profiles import Trapezoid
 
-_I4 = np.eye(4)
-
 #: Below this path length (mm) a CP motion has no translation.
 MIN_LENGTH = 1e-6
 #: Below this rotation (deg) a CP motion has no orientation change.
@@ -68,14 +66,10 @@ def plan_cartesian(req: MotionRequest) -> Trajectory:
 def _poses(req: MotionRequest, p, s, orient, end):
     """(TCP poses in base coordinates, Tool 0 poses in robot coordinates) of the controlled point at positions
     p (N, 3) with rotations ``orient(s)``; with an ECP O_H_K = O_H_T (K_H_T)^-1; the last TCP pose is ``end``
-    when given. One compiled loop for a slerp when kernels are on (spel.jit), else numpy."""
-    k = cp_poses.compiled() if isinstance(orient, Slerp) else None
-    if k is not None:
-        c = np.ascontiguousarray
-        return k(c(p, dtype=np.float64), c(s, dtype=np.float64), orient.angle, c(orient.R0), c(orient.R0K),
-                 c(orient.R0K2), _I4 if req.ecp is None else c(req.ecp), req.ecp is not None,
-                 _I4 if end is None else c(end), end is not None, req.inv_tool(),
-                 _I4 if req.base is None else c(req.base), req.base is not None)
+    when given. One compiled loop for a slerp when the kernels are on (spel.native), else numpy."""
+    out = cp_poses(p, s, orient, req.ecp, end, req.inv_tool(), req.base) if isinstance(orient, Slerp) else None
+    if out is not None:
+        return out
     F = make_pose(orient(s), p)
     tcp = left_mul(req.ecp, inv_pose(F)) if req.ecp is not None else F  # O_H_K = O_H_T (K_H_T)^-1
     if end is not None and len(tcp):

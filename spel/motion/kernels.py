@@ -1,127 +1,72 @@
-"""Compiled motion kernels (see :mod:`spel.jit`): time-law sampling and CP pose generation in one loop over
-samples. Each is the same formulas, in the same order, as the numpy code it stands for (``Trapezoid.pos`` on
-``sample_times``, the PTP interpolation of ``plan_joint_move``, the slerp / ECP / Tool / Base products of a CP
-path); tests/test_jit.py holds them equal. Units: mm, s, joints in SPEL+ units, rotations in radians.
+"""Wrappers of the compiled motion kernels (:mod:`spel.native`, csrc/_spel_kernels.c): they allocate the
+outputs and call one loop over samples. Each returns None when the kernels are off; the caller then runs its
+numpy code, which the kernel follows formula by formula (``Trapezoid.pos`` on ``sample_times``, the PTP
+interpolation of ``plan_joint_move``, the slerp / ECP / Tool / Base products of a CP path, the common case of
+``check_joint_path``); tests/test_native.py holds them equal within 1e-9. Units: mm, s, joints in SPEL units.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from ..jit import kernel
+from .. import native
+
+_I4 = np.eye(4)
 
 
-@kernel
-def trapezoid_samples(n, dt, duration, distance, peak, t_acc, t_cruise, a, d):
-    """(t, x): the sample instants k dt (k = 1..n, the last clamped to ``duration``) and the distance covered
-    at each, as ``Trapezoid.pos(sample_times(duration, dt))``."""
-    t = np.empty(n)
-    x = np.empty(n)
-    vp, ta, tc = peak, t_acc, t_cruise
-    t2 = ta + tc
-    for k in range(n):
-        tk = min((k + 1) * dt, duration)
-        t[k] = tk
-        tt = min(max(tk, 0.0), duration)
-        if tt < ta:
-            s = 0.5 * a * tt * tt
-        elif tt < t2:
-            s = 0.5 * vp * ta + vp * (tt - ta)
-        else:
-            td = tt - t2
-            s = 0.5 * vp * ta + vp * tc + vp * td - 0.5 * d * td * td
-        x[k] = min(s, distance)
+def trapezoid_samples(prof, dt: float):
+    """(t, x): the sample instants k dt (k = 1..n, the last clamped to the duration) of a motion on the
+    trapezoid ``prof`` and the distance covered at each. None when the kernels are off."""
+    k = native.kernels()
+    if k is None:
+        return None
+    duration = prof.duration
+    n = int(math.ceil(duration / dt - 1e-9)) if duration > 0 else 0
+    t, x = np.empty(n), np.empty(n)
+    k.trapezoid(float(dt), float(duration), float(prof.distance), float(prof.peak), float(prof.t_acc),
+                float(prof.t_cruise), float(prof.a), float(prof.d), t, x)
     return t, x
 
 
-@kernel
 def ptp_samples(s, q0, q1):
-    """Joint samples (N, n) q0 + s (q1 - q0) for fractions s (N,), the last sample exactly q1 (and s[-1] set
-    to 1), as ``plan_joint_move``."""
-    n = s.shape[0]
-    m = q0.shape[0]
-    q = np.empty((n, m))
-    if n:
-        s[n - 1] = 1.0
-    for j in range(m):
-        dj = q1[j] - q0[j]
-        for k in range(n):
-            q[k, j] = q0[j] + s[k] * dj
-    if n:
-        for j in range(m):
-            q[n - 1, j] = q1[j]
-    return q
+    """Joint samples (N, n) q0 + s (q1 - q0) for fractions s (N,) (float64, modified: s[-1] = 1), the last
+    exactly q1. None when the kernels are off."""
+    k = native.kernels()
+    if k is None:
+        return None
+    q0 = np.ascontiguousarray(q0, dtype=np.float64)
+    out = np.empty((len(s), len(q0)))
+    k.ptp(s, q0, np.ascontiguousarray(q1, dtype=np.float64), out)
+    return out
 
 
-@kernel
-def cp_poses(P, s, angle, R0, R0K, R0K2, ecp, has_ecp, end, has_end, inv_tool, base, has_base):
+def cp_poses(P, s, slerp, ecp, end, inv_tool, base):
     """(tcp, flange): TCP poses (N, 4, 4) in base coordinates and Tool 0 poses in robot coordinates of a CP
-    path whose controlled point is at P (N, 3) with the rotation R0 + sin(th) R0K + (1 - cos th) R0K2,
-    th = s angle (the slerp of ``frames.Slerp``).
-
-    With an ECP the controlled frame is K_H_T and the TCP is O_H_K = ECP (K_H_T)^-1, the closed-form inverse;
-    ``has_end``: the last TCP pose is exactly ``end``; the flange is Base (TCP Tool^-1) (``inv_tool`` given)."""
-    n = P.shape[0]
-    tcp = np.zeros((n, 4, 4))
-    fl = np.zeros((n, 4, 4))
-    F = np.zeros((4, 4))
-    G = np.zeros((4, 4))
-    F[3, 3] = 1.0
-    for k in range(n):
-        th = s[k] * angle
-        sn = np.sin(th)
-        cs = 1.0 - np.cos(th)
-        for i in range(3):
-            for j in range(3):
-                F[i, j] = R0[i, j] + sn * R0K[i, j] + cs * R0K2[i, j]
-            F[i, 3] = P[k, i]
-        if has_end and k == n - 1:
-            for i in range(4):
-                for j in range(4):
-                    tcp[k, i, j] = end[i, j]
-        elif has_ecp:  # ECP @ [R^T, -R^T p]
-            for i in range(3):
-                for j in range(3):
-                    G[i, j] = F[j, i]
-                G[i, 3] = -(F[0, i] * F[0, 3] + F[1, i] * F[1, 3] + F[2, i] * F[2, 3])
-                G[3, i] = 0.0
-            G[3, 3] = 1.0
-            for i in range(4):
-                for j in range(4):
-                    tcp[k, i, j] = ecp[i, 0] * G[0, j] + ecp[i, 1] * G[1, j] + ecp[i, 2] * G[2, j] \
-                        + ecp[i, 3] * G[3, j]
-        else:
-            for i in range(4):
-                for j in range(4):
-                    tcp[k, i, j] = F[i, j]
-        for i in range(4):  # TCP @ Tool^-1
-            for j in range(4):
-                G[i, j] = tcp[k, i, 0] * inv_tool[0, j] + tcp[k, i, 1] * inv_tool[1, j] \
-                    + tcp[k, i, 2] * inv_tool[2, j] + tcp[k, i, 3] * inv_tool[3, j]
-        if has_base:
-            for i in range(4):
-                for j in range(4):
-                    fl[k, i, j] = base[i, 0] * G[0, j] + base[i, 1] * G[1, j] + base[i, 2] * G[2, j] \
-                        + base[i, 3] * G[3, j]
-        else:
-            for i in range(4):
-                for j in range(4):
-                    fl[k, i, j] = G[i, j]
+    path whose controlled point is at P (N, 3) turning by ``slerp`` (a ``frames.Slerp``) at fractions s (N,).
+    With an ECP (4, 4) the controlled frame is K_H_T and the TCP is O_H_K = ECP (K_H_T)^-1 (the closed-form
+    inverse); the last TCP is ``end`` when given; flange = Base (TCP Tool^-1). None when the kernels are off."""
+    k = native.kernels()
+    if k is None:
+        return None
+    c = np.ascontiguousarray
+    s = c(s, dtype=np.float64)
+    n = len(s)
+    tcp, fl = np.empty((n, 4, 4)), np.empty((n, 4, 4))
+    k.cp_poses(c(P, dtype=np.float64), s, float(slerp.angle), c(slerp.R0, dtype=np.float64),
+               c(slerp.R0K, dtype=np.float64), c(slerp.R0K2, dtype=np.float64),
+               _I4 if ecp is None else c(ecp, dtype=np.float64), ecp is not None,
+               _I4 if end is None else c(end, dtype=np.float64), end is not None, c(inv_tool, dtype=np.float64),
+               _I4 if base is None else c(base, dtype=np.float64), base is not None, tcp, fl)
     return tcp, fl
 
 
-@kernel
-def joint_path_clear(q, q_start, lo, hi, limit, cp):
-    """True when every sample of a joint path (N, n) is inside [lo, hi] (NaN is not) and, on a CP path
-    (``cp``), no joint moves more than ``limit`` (n,) from the sample before it (the first from ``q_start``):
-    the common case of ``check_joint_path`` in one loop."""
-    n, m = q.shape
-    for k in range(n):
-        for j in range(m):
-            v = q[k, j]
-            if not (v >= lo[j] and v <= hi[j]):
-                return False
-            if cp:
-                prev = q_start[j] if k == 0 else q[k - 1, j]
-                if not abs(v - prev) <= limit[j]:
-                    return False
-    return True
+def joint_path_clear(q, q_start, lo, hi, limit, cp: bool):
+    """True when every sample of a joint path q (N, n) is inside [lo, hi] (NaN is not) and, on a CP path, no
+    joint moves more than ``limit`` (n,) from the sample before it (the first from ``q_start``). None when the
+    kernels are off."""
+    k = native.kernels()
+    if k is None:
+        return None
+    return k.path_clear(np.ascontiguousarray(q, dtype=np.float64), np.ascontiguousarray(q_start, dtype=np.float64),
+                        lo, hi, limit, bool(cp))

@@ -50,10 +50,10 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
 
 def _interpolate(s, q0, q1, delta):
     """Joint samples q0 + s delta (N, n), the last exactly q1 (q0 + (q1 - q0) may differ from q1 in the last
-    bit); s[-1] is set to 1. One compiled loop when kernels are on (spel.jit)."""
-    k = ptp_samples.compiled()
-    if k is not None:
-        return k(s, q0, q1)
+    bit); s[-1] is set to 1. One compiled loop when the kernels are on (spel.native)."""
+    q = ptp_samples(s, q0, q1)
+    if q is not None:
+        return q
     if len(s):
         s[-1] = 1.0
     q = q0 + np.outer(s, delta)

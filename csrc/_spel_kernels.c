@@ -1,0 +1,640 @@
+/*
+ * _spel_kernels: compiled loops over samples for spel's hot paths (see spel/native.py).
+ *
+ * Each function is the same formulas, in the same order, as the numpy code it stands for, so that the two
+ * agree within 1e-9 (tests/test_native.py): spel.kinematics (chain FK, spherical-wrist IK on a path and for
+ * one target, pose -> X..W columns) and spel.motion (trapezoid sampling, PTP interpolation, CP poses, the
+ * joint path check). Units as there: mm, degrees at the surface, radians inside, SI lengths in the chain.
+ *
+ * Calling convention: arrays are C-contiguous float64 buffers (int64 where it says so), outputs are
+ * preallocated by the caller and written in place; every buffer's size is checked here, so a wrong call raises
+ * ValueError instead of touching memory it does not own. Compiled without fast-math or FMA contraction: the
+ * same input gives the same bits on every run.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <string.h>
+
+#ifndef SPEL_KERNELS_HASH
+#define SPEL_KERNELS_HASH "unknown"
+#endif
+
+static const double RAD2DEG = 180.0 / 3.141592653589793;
+static const double DEG2RAD = 3.141592653589793 / 180.0;
+
+/* ---- argument helpers ------------------------------------------------------------------------------- */
+
+typedef struct {
+    Py_buffer view;
+    int held;
+} Buf;
+
+static void release(Buf *b, int n) {
+    for (int i = 0; i < n; i++)
+        if (b[i].held) PyBuffer_Release(&b[i].view);
+}
+
+/* A C-contiguous buffer of `count` items of `fmt` ('d' float64, 'q' int64), optionally writable. */
+static int get_buf(PyObject *obj, Buf *b, Py_ssize_t count, char fmt, int writable, const char *name) {
+    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
+    if (PyObject_GetBuffer(obj, &b->view, flags) < 0) return -1;
+    b->held = 1;
+    const char *f = b->view.format ? b->view.format : "B";
+    if (*f == '<' || *f == '=' || *f == '@') f++;
+    int ok_fmt = (fmt == 'd') ? (f[0] == 'd' && f[1] == 0) : ((f[0] == 'q' || f[0] == 'l') && f[1] == 0);
+    if (!ok_fmt || b->view.itemsize != 8) {
+        PyErr_Format(PyExc_ValueError, "%s: expected a %s array", name, fmt == 'd' ? "float64" : "int64");
+        return -1;
+    }
+    if (count >= 0 && b->view.len != count * 8) {
+        PyErr_Format(PyExc_ValueError, "%s: expected %zd items, got %zd", name, count, b->view.len / 8);
+        return -1;
+    }
+    return 0;
+}
+
+static int nargs_ok(Py_ssize_t nargs, Py_ssize_t want, const char *fn) {
+    if (nargs != want) {
+        PyErr_Format(PyExc_TypeError, "%s() takes %zd arguments (%zd given)", fn, want, nargs);
+        return 0;
+    }
+    return 1;
+}
+
+#define D(b) ((double *)(b).view.buf)
+#define Q(b) ((long long *)(b).view.buf)
+
+/* Python's float modulo (the sign of the divisor), as numpy's np.mod. */
+static double py_mod(double a, double b) {
+    double m = fmod(a, b);
+    if (m != 0.0) {
+        if ((b < 0) != (m < 0)) m += b;
+    } else {
+        m = copysign(0.0, b);
+    }
+    return m;
+}
+
+static double clamp1(double x) { return x < -1.0 ? -1.0 : (x > 1.0 ? 1.0 : x); }
+
+/* ---- spherical-wrist IK ------------------------------------------------------------------------------ */
+
+/* Constant vector layout (spel.kinematics.kernels.SW_LAYOUT): v_flange (3), O2 (2), a (2), b (2), base angle,
+ * K, a.a, b.b, s1, s2, s3, principal s1, s23 (2), sigma6, B (9), R0^T B (9), shoulder eps, wrist eps. */
+#define SW_NCONST 40
+
+/* Joints (deg) of one flange pose F (16, row-major) on one branch, without turns: SphericalWristSolver._arm
+ * and the principal-axis _wrist. Unreachable: NaN J1-J3, and J4-J6 solved with J1-J3 = 0. */
+static void sw_sample(const double *F, const double *c, int hand_r, int elbow_a, int wrist_nf, double q1_ref,
+                      double q4_ref, double *q) {
+    double v0 = c[0], v1 = c[1], v2 = c[2], o0 = c[3], o1 = c[4], a0 = c[5], a1 = c[6], b0 = c[7], b1 = c[8];
+    double base = c[9], K = c[10], aa = c[11], bb = c[12], s1 = c[13], s2 = c[14], s3 = c[15];
+    double ps1 = c[16], t2 = c[17], t3 = c[18], sigma6 = c[19];
+    const double *B = c + 20, *C = c + 29;
+    double shoulder_eps = c[38], wrist_eps = c[39];
+    double r00 = F[0], r01 = F[1], r02 = F[2], px = F[3];
+    double r10 = F[4], r11 = F[5], r12 = F[6], py = F[7];
+    double r20 = F[8], r21 = F[9], r22 = F[10], pz = F[11];
+    double wx = px - (r00 * v0 + r01 * v1 + r02 * v2);
+    double wy = py - (r10 * v0 + r11 * v1 + r12 * v2);
+    double wz = pz - (r20 * v0 + r21 * v1 + r22 * v2);
+    /* arm */
+    double rr = hypot(wx, wy), q1, rho;
+    if (hand_r) {
+        q1 = atan2(-wx, wy);
+        rho = rr;
+    } else {
+        q1 = atan2(wx, -wy);
+        rho = -rr;
+    }
+    if (rr < shoulder_eps) q1 = q1_ref;
+    double d0 = rho - o0, d1 = wz - o1;
+    double cosarg = (((d0 * d0 + d1 * d1) - aa) - bb) / 2.0 / K;
+    int reach = fabs(cosarg) <= 1.0 + 1e-12;
+    double ac = acos(clamp1(cosarg));
+    double ang_d = atan2(d1, d0);
+    double th3 = base + ac;
+    double c3 = cos(th3), sn3 = sin(th3);
+    double th2 = ang_d - atan2(a1 + b0 * sn3 + b1 * c3, a0 + b0 * c3 - b1 * sn3);
+    double c2 = cos(th2), sn2 = sin(th2);
+    double cross = d0 * (a0 * sn2 + a1 * c2) - d1 * (a0 * c2 - a1 * sn2);
+    int above0 = (d0 >= 0 ? cross : -cross) >= 0;
+    if (above0 != (elbow_a != 0)) { /* the other elbow solution */
+        th3 = base - ac;
+        c3 = cos(th3);
+        sn3 = sin(th3);
+        th2 = ang_d - atan2(a1 + b0 * sn3 + b1 * c3, a0 + b0 * c3 - b1 * sn3);
+    }
+    double g1, g2, g3;
+    if (reach) {
+        g1 = q1 * s1;
+        g2 = th2 * s2;
+        g3 = th3 * s3;
+        q[0] = g1 * RAD2DEG;
+        q[1] = g2 * RAD2DEG;
+        q[2] = g3 * RAD2DEG;
+        if (isnan(g1)) g1 = 0.0;
+        if (isnan(g2)) g2 = 0.0;
+        if (isnan(g3)) g3 = 0.0;
+    } else {
+        q[0] = q[1] = q[2] = NAN;
+        g1 = g2 = g3 = 0.0;
+    }
+    /* wrist: M = Rw^T R on rows, Mp = B^T M (R0^T B) = Ry(q4) Rx(q5) Ry(sigma q6) */
+    double e1 = ps1 * g1, e23 = t2 * g2 + t3 * g3;
+    double cc = cos(e1), ss = sin(e1);
+    double x00 = cc * r00 + ss * r10, x01 = cc * r01 + ss * r11, x02 = cc * r02 + ss * r12;
+    double x10 = cc * r10 - ss * r00, x11 = cc * r11 - ss * r01, x12 = cc * r12 - ss * r02;
+    cc = cos(e23);
+    ss = sin(e23);
+    double m10 = cc * x10 + ss * r20, m11 = cc * x11 + ss * r21, m12 = cc * x12 + ss * r22;
+    double m20 = cc * r20 - ss * x10, m21 = cc * r21 - ss * x11, m22 = cc * r22 - ss * x12;
+    double mc00 = x00 * C[0] + x01 * C[3] + x02 * C[6], mc01 = x00 * C[1] + x01 * C[4] + x02 * C[7];
+    double mc02 = x00 * C[2] + x01 * C[5] + x02 * C[8];
+    double mc10 = m10 * C[0] + m11 * C[3] + m12 * C[6], mc11 = m10 * C[1] + m11 * C[4] + m12 * C[7];
+    double mc12 = m10 * C[2] + m11 * C[5] + m12 * C[8];
+    double mc20 = m20 * C[0] + m21 * C[3] + m22 * C[6], mc21 = m20 * C[1] + m21 * C[4] + m22 * C[7];
+    double mc22 = m20 * C[2] + m21 * C[5] + m22 * C[8];
+    double p00 = B[0] * mc00 + B[3] * mc10 + B[6] * mc20;
+    double p01 = B[0] * mc01 + B[3] * mc11 + B[6] * mc21;
+    double p02 = B[0] * mc02 + B[3] * mc12 + B[6] * mc22;
+    double p10 = B[1] * mc00 + B[4] * mc10 + B[7] * mc20;
+    double p11 = B[1] * mc01 + B[4] * mc11 + B[7] * mc21;
+    double p12 = B[1] * mc02 + B[4] * mc12 + B[7] * mc22;
+    double p21 = B[2] * mc01 + B[5] * mc11 + B[8] * mc21;
+    double cb = clamp1(p11);
+    double sb = hypot(p01, p21); /* |sin J5| from the entries it scales */
+    double a, b, c6;
+    if (wrist_nf) {
+        b = atan2(sb, cb);
+        a = atan2(p01, p21);
+        c6 = atan2(p10, -p12);
+    } else {
+        b = atan2(-sb, cb);
+        a = atan2(-p01, -p21);
+        c6 = atan2(-p10, p12);
+    }
+    if (sb < wrist_eps) { /* only J4 + J6 is known: J4 stays where it was */
+        a = q4_ref;
+        c6 = atan2(p02, p00) - q4_ref;
+    }
+    q[3] = a * RAD2DEG;
+    q[4] = b * RAD2DEG;
+    q[5] = (sigma6 * c6) * RAD2DEG;
+}
+
+/* sw_path(F (n,4,4), q_ref (6,), c (40,), hand_r, elbow_a, wrist_nf, unwrap_mask, out (n,6)):
+ * joints on one branch, made continuous along the path from q_ref on the columns in unwrap_mask (bit j), as
+ * unwrap_path (np.unwrap with period 360 on the columns that wrap; NaN and all after it stay NaN). */
+static PyObject *k_sw_path(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 8, "sw_path")) return NULL;
+    Buf b[4];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    if (get_buf(args[7], &b[3], -1, 'd', 1, "out") < 0) goto done;
+    Py_ssize_t n = b[3].view.len / 8 / 6;
+    if (b[3].view.len != n * 6 * 8) {
+        PyErr_SetString(PyExc_ValueError, "out: expected (n, 6)");
+        goto done;
+    }
+    if (get_buf(args[0], &b[0], n * 16, 'd', 0, "F") < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
+        get_buf(args[2], &b[2], SW_NCONST, 'd', 0, "c") < 0)
+        goto done;
+    int hand_r = PyObject_IsTrue(args[3]), elbow_a = PyObject_IsTrue(args[4]), wrist_nf = PyObject_IsTrue(args[5]);
+    long mask = PyLong_AsLong(args[6]);
+    if (hand_r < 0 || elbow_a < 0 || wrist_nf < 0 || PyErr_Occurred()) goto done;
+    const double *F = D(b[0]), *q_ref = D(b[1]), *c = D(b[2]);
+    double *q = D(b[3]);
+    double q1_ref = (q_ref[0] * DEG2RAD) * c[13], q4_ref = q_ref[3] * DEG2RAD;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t k = 0; k < n; k++) sw_sample(F + 16 * k, c, hand_r, elbow_a, wrist_nf, q1_ref, q4_ref, q + 6 * k);
+    for (int j = 0; j < 6; j++) {
+        if (!(mask & (1L << j))) continue;
+        double prev = q_ref[j], corr = 0.0;
+        for (Py_ssize_t k = 0; k < n; k++) {
+            double v = q[6 * k + j], dd = v - prev;
+            prev = v;
+            if (!(fabs(dd) < 180.0)) {
+                double ddmod = py_mod(dd + 180.0, 360.0) - 180.0;
+                if (ddmod == -180.0 && dd > 0) ddmod = 180.0;
+                corr += ddmod - dd;
+            }
+            if (corr != 0.0) q[6 * k + j] = v + corr;
+        }
+    }
+    Py_END_ALLOW_THREADS
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 4);
+    return ret;
+}
+
+/* ik.nearest_turn for one value: angle + k 360 nearest to ref inside [lo, hi] (else the turn nearest ref). */
+static double nearest_turn_one(double angle, double ref, double lo, double hi) {
+    if (isnan(angle)) return angle;
+    double k = nearbyint((ref - angle) / 360.0);
+    double best = angle + 360.0 * k;
+    static const double shifts[5] = {0.0, 360.0, -360.0, 720.0, -720.0};
+    for (int i = 0; i < 5; i++) {
+        double cand = angle + 360.0 * (k + shifts[i] / 360.0);
+        if ((best < lo - 1e-9 || best > hi + 1e-9) && lo - 1e-9 <= cand && cand <= hi + 1e-9) best = cand;
+    }
+    return best;
+}
+
+/* ik.turn_with_flag for one value: the first turn (k = 0, 1, -1 ... 4, -4) of the wrapped angle whose J4Flag
+ * (which 4) or J6Flag (6) is `flag` inside [lo, hi], else the first with that flag, else NaN. */
+static double turn_with_flag_one(double angle, long flag, int which, double lo, double hi) {
+    if (isnan(angle)) return angle;
+    double base = py_mod(angle + 180.0, 360.0) - 180.0;
+    static const double turns[9] = {0.0, 1.0, -1.0, 2.0, -2.0, 3.0, -3.0, 4.0, -4.0};
+    double first_has = NAN;
+    for (int i = 0; i < 9; i++) {
+        double cand = base + 360.0 * turns[i];
+        long f;
+        if (which == 4)
+            f = fabs(cand) > 180.0 ? 1 : 0;
+        else
+            f = cand > 0 ? (long)(ceil(cand / 180.0) - 1) : (long)floor(-cand / 180.0);
+        if (f != flag) continue;
+        if (lo - 1e-9 <= cand && cand <= hi + 1e-9) return cand;
+        if (isnan(first_has)) first_has = cand;
+    }
+    return first_has;
+}
+
+/* sw_target(T (4,4), q_ref (6,), c, hand_r, elbow_a, wrist_nf, j4f, has_j4f, j6f, has_j6f, lo (6,), hi (6,),
+ * revolute_mask, out (6,)): one target pose, each revolute joint on the turn nearest q_ref inside its range,
+ * J4/J6 on the turn their flag asks when given (SphericalWristSolver._solve_one). */
+static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 14, "sw_target")) return NULL;
+    Buf b[6];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    if (get_buf(args[0], &b[0], 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
+        get_buf(args[2], &b[2], SW_NCONST, 'd', 0, "c") < 0 || get_buf(args[10], &b[3], 6, 'd', 0, "lo") < 0 ||
+        get_buf(args[11], &b[4], 6, 'd', 0, "hi") < 0 || get_buf(args[13], &b[5], 6, 'd', 1, "out") < 0)
+        goto done;
+    int hand_r = PyObject_IsTrue(args[3]), elbow_a = PyObject_IsTrue(args[4]), wrist_nf = PyObject_IsTrue(args[5]);
+    long j4f = PyLong_AsLong(args[6]);
+    int has4 = PyObject_IsTrue(args[7]);
+    long j6f = PyLong_AsLong(args[8]);
+    int has6 = PyObject_IsTrue(args[9]);
+    long mask = PyLong_AsLong(args[12]);
+    if (hand_r < 0 || elbow_a < 0 || wrist_nf < 0 || has4 < 0 || has6 < 0 || PyErr_Occurred()) goto done;
+    const double *q_ref = D(b[1]), *c = D(b[2]), *lo = D(b[3]), *hi = D(b[4]);
+    double *q = D(b[5]);
+    sw_sample(D(b[0]), c, hand_r, elbow_a, wrist_nf, (q_ref[0] * DEG2RAD) * c[13], q_ref[3] * DEG2RAD, q);
+    for (int j = 0; j < 6; j++) {
+        if (j == 3 && has4)
+            q[j] = turn_with_flag_one(q[j], j4f, 4, lo[j], hi[j]);
+        else if (j == 5 && has6)
+            q[j] = turn_with_flag_one(q[j], j6f, 6, lo[j], hi[j]);
+        else if (mask & (1L << j))
+            q[j] = nearest_turn_one(q[j], q_ref[j], lo[j], hi[j]);
+    }
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 6);
+    return ret;
+}
+
+/* ---- forward kinematics and pose columns ------------------------------------------------------------- */
+
+/* chain_fk(q (ns, n), n, scale (n,), Mr (n,3,3), ident_mask, Mt (n,3), axes (n,3), prismatic_mask,
+ * principal (n,) int64, tipR (3,3), tipt (3,), mm_per_m, out (ns,4,4)): Tool 0 poses in mm of a serial chain
+ * (RobotModel.fk_batch): per joint p += R Mt, R = R Mr (skipped for an identity placement), then a prismatic
+ * joint moves p along R axis, a revolute one turns R (two columns for an axis exactly +-e_k, else Rodrigues). */
+static PyObject *k_chain_fk(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 13, "chain_fk")) return NULL;
+    Buf b[9];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    long n = PyLong_AsLong(args[1]);
+    if (PyErr_Occurred()) return NULL;
+    if (n <= 0 || n > 62) {
+        PyErr_SetString(PyExc_ValueError, "chain_fk: 1 to 62 joints");
+        return NULL;
+    }
+    if (get_buf(args[12], &b[8], -1, 'd', 1, "out") < 0) goto done;
+    Py_ssize_t ns = b[8].view.len / 8 / 16;
+    if (b[8].view.len != ns * 16 * 8) {
+        PyErr_SetString(PyExc_ValueError, "out: expected (ns, 4, 4)");
+        goto done;
+    }
+    if (get_buf(args[0], &b[0], ns * n, 'd', 0, "q") < 0 || get_buf(args[2], &b[1], n, 'd', 0, "scale") < 0 ||
+        get_buf(args[3], &b[2], n * 9, 'd', 0, "Mr") < 0 || get_buf(args[5], &b[3], n * 3, 'd', 0, "Mt") < 0 ||
+        get_buf(args[6], &b[4], n * 3, 'd', 0, "axes") < 0 || get_buf(args[8], &b[5], n, 'q', 0, "principal") < 0 ||
+        get_buf(args[9], &b[6], 9, 'd', 0, "tipR") < 0 || get_buf(args[10], &b[7], 3, 'd', 0, "tipt") < 0)
+        goto done;
+    long ident = PyLong_AsLong(args[4]), prism = PyLong_AsLong(args[7]);
+    double mm = PyFloat_AsDouble(args[11]);
+    if (PyErr_Occurred()) goto done;
+    const double *qa = D(b[0]), *scale = D(b[1]), *Mr = D(b[2]), *Mt = D(b[3]), *axes = D(b[4]);
+    const long long *principal = Q(b[5]);
+    const double *tipR = D(b[6]), *tipt = D(b[7]);
+    double *T = D(b[8]);
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t k = 0; k < ns; k++) {
+        double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, W[9];
+        double p0 = 0.0, p1 = 0.0, p2 = 0.0;
+        for (long i = 0; i < n; i++) {
+            const double *t = Mt + 3 * i, *M = Mr + 9 * i, *ax = axes + 3 * i;
+            p0 += R[0] * t[0] + R[1] * t[1] + R[2] * t[2];
+            p1 += R[3] * t[0] + R[4] * t[1] + R[5] * t[2];
+            p2 += R[6] * t[0] + R[7] * t[1] + R[8] * t[2];
+            if (!(ident & (1L << i))) {
+                for (int r = 0; r < 3; r++)
+                    for (int cc = 0; cc < 3; cc++)
+                        W[3 * r + cc] = R[3 * r] * M[cc] + R[3 * r + 1] * M[3 + cc] + R[3 * r + 2] * M[6 + cc];
+                memcpy(R, W, sizeof R);
+            }
+            double qi = qa[k * n + i] * scale[i];
+            double a0 = ax[0], a1 = ax[1], a2 = ax[2];
+            if (prism & (1L << i)) {
+                p0 += (R[0] * a0 + R[1] * a1 + R[2] * a2) * qi;
+                p1 += (R[3] * a0 + R[4] * a1 + R[5] * a2) * qi;
+                p2 += (R[6] * a0 + R[7] * a1 + R[8] * a2) * qi;
+                continue;
+            }
+            double c = cos(qi), sn = sin(qi);
+            long long pk = principal[i];
+            if (pk >= 0 && pk < 3) { /* about +-e_k: columns a, b of R turn */
+                sn = sn * (a0 + a1 + a2);
+                int ia = (int)((pk + 1) % 3), ib = (int)((pk + 2) % 3);
+                for (int r = 0; r < 3; r++) {
+                    double ca = R[3 * r + ia], cb = R[3 * r + ib];
+                    R[3 * r + ia] = c * ca + sn * cb;
+                    R[3 * r + ib] = c * cb - sn * ca;
+                }
+            } else { /* R (c I + sn [a]x + (1 - c) a a^T) */
+                double v = 1.0 - c;
+                double G[9] = {c + v * a0 * a0, v * a0 * a1 - sn * a2, v * a0 * a2 + sn * a1,
+                               v * a1 * a0 + sn * a2, c + v * a1 * a1, v * a1 * a2 - sn * a0,
+                               v * a2 * a0 - sn * a1, v * a2 * a1 + sn * a0, c + v * a2 * a2};
+                for (int r = 0; r < 3; r++)
+                    for (int cc = 0; cc < 3; cc++)
+                        W[3 * r + cc] = R[3 * r] * G[cc] + R[3 * r + 1] * G[3 + cc] + R[3 * r + 2] * G[6 + cc];
+                memcpy(R, W, sizeof R);
+            }
+        }
+        p0 += R[0] * tipt[0] + R[1] * tipt[1] + R[2] * tipt[2];
+        p1 += R[3] * tipt[0] + R[4] * tipt[1] + R[5] * tipt[2];
+        p2 += R[6] * tipt[0] + R[7] * tipt[1] + R[8] * tipt[2];
+        double *o = T + 16 * k;
+        for (int r = 0; r < 3; r++)
+            for (int cc = 0; cc < 3; cc++)
+                o[4 * r + cc] = R[3 * r] * tipR[cc] + R[3 * r + 1] * tipR[3 + cc] + R[3 * r + 2] * tipR[6 + cc];
+        o[3] = p0 * mm;
+        o[7] = p1 * mm;
+        o[11] = p2 * mm;
+        o[12] = o[13] = o[14] = 0.0;
+        o[15] = 1.0;
+    }
+    Py_END_ALLOW_THREADS
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 9);
+    return ret;
+}
+
+/* xyzuvw(T (n,4,4), gimbal_eps, out (n,6)): X, Y, Z (mm), U, V, W (deg) as frames.xyzuvw_from_pose: V in
+ * [-90, 90]; at gimbal lock (|cos V| < gimbal_eps) U = 0 and W carries the rotation; -0.0 becomes 0.0. */
+static PyObject *k_xyzuvw(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 3, "xyzuvw")) return NULL;
+    Buf b[2];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    if (get_buf(args[2], &b[1], -1, 'd', 1, "out") < 0) goto done;
+    Py_ssize_t n = b[1].view.len / 8 / 6;
+    if (b[1].view.len != n * 6 * 8) {
+        PyErr_SetString(PyExc_ValueError, "out: expected (n, 6)");
+        goto done;
+    }
+    if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0) goto done;
+    double eps = PyFloat_AsDouble(args[1]);
+    if (PyErr_Occurred()) goto done;
+    const double *T = D(b[0]);
+    double *out = D(b[1]);
+    for (Py_ssize_t k = 0; k < n; k++) {
+        const double *t = T + 16 * k;
+        double *o = out + 6 * k;
+        o[0] = t[3];
+        o[1] = t[7];
+        o[2] = t[11];
+        double v = asin(clamp1(-t[8])), u, w;
+        if (hypot(t[0], t[4]) < eps) {
+            u = 0.0;
+            w = atan2(-t[6], t[5]);
+        } else {
+            u = atan2(t[4], t[0]);
+            w = atan2(t[9], t[10]);
+        }
+        o[3] = u * RAD2DEG + 0.0;
+        o[4] = v * RAD2DEG + 0.0;
+        o[5] = w * RAD2DEG + 0.0;
+    }
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 2);
+    return ret;
+}
+
+/* ---- motion ------------------------------------------------------------------------------------------ */
+
+/* trapezoid(dt, duration, distance, peak, t_acc, t_cruise, a, d, t_out (n,), x_out (n,)): sample instants
+ * k dt (k = 1..n, the last clamped to duration) and the distance covered at each (Trapezoid.pos). */
+static PyObject *k_trapezoid(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 10, "trapezoid")) return NULL;
+    double v[8];
+    for (int i = 0; i < 8; i++) {
+        v[i] = PyFloat_AsDouble(args[i]);
+        if (v[i] == -1.0 && PyErr_Occurred()) return NULL;
+    }
+    Buf b[2];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    if (get_buf(args[8], &b[0], -1, 'd', 1, "t_out") < 0) goto done;
+    Py_ssize_t n = b[0].view.len / 8;
+    if (get_buf(args[9], &b[1], n, 'd', 1, "x_out") < 0) goto done;
+    double dt = v[0], duration = v[1], distance = v[2], vp = v[3], ta = v[4], tc = v[5], a = v[6], d = v[7];
+    double t2 = ta + tc, *t = D(b[0]), *x = D(b[1]);
+    for (Py_ssize_t k = 0; k < n; k++) {
+        double tk = (double)(k + 1) * dt;
+        if (tk > duration) tk = duration;
+        t[k] = tk;
+        double tt = tk < 0.0 ? 0.0 : tk;
+        if (tt > duration) tt = duration;
+        double s;
+        if (tt < ta) {
+            s = 0.5 * a * tt * tt;
+        } else if (tt < t2) {
+            s = 0.5 * vp * ta + vp * (tt - ta);
+        } else {
+            double td = tt - t2;
+            s = 0.5 * vp * ta + vp * tc + vp * td - 0.5 * d * td * td;
+        }
+        x[k] = s < distance ? s : distance;
+    }
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 2);
+    return ret;
+}
+
+/* ptp(s (n,), q0 (m,), q1 (m,), out (n,m)): q0 + s (q1 - q0), the last sample exactly q1 and s[-1] = 1. */
+static PyObject *k_ptp(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 4, "ptp")) return NULL;
+    Buf b[4];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    if (get_buf(args[0], &b[0], -1, 'd', 1, "s") < 0 || get_buf(args[1], &b[1], -1, 'd', 0, "q0") < 0) goto done;
+    Py_ssize_t n = b[0].view.len / 8, m = b[1].view.len / 8;
+    if (get_buf(args[2], &b[2], m, 'd', 0, "q1") < 0 || get_buf(args[3], &b[3], n * m, 'd', 1, "out") < 0) goto done;
+    double *s = D(b[0]), *q = D(b[3]);
+    const double *q0 = D(b[1]), *q1 = D(b[2]);
+    if (n) s[n - 1] = 1.0;
+    for (Py_ssize_t k = 0; k < n; k++)
+        for (Py_ssize_t j = 0; j < m; j++) q[k * m + j] = q0[j] + s[k] * (q1[j] - q0[j]);
+    if (n)
+        for (Py_ssize_t j = 0; j < m; j++) q[(n - 1) * m + j] = q1[j];
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 4);
+    return ret;
+}
+
+/* out = A @ B for 4x4 row-major matrices */
+static void mul4(const double *A, const double *B, double *out) {
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            out[4 * i + j] = A[4 * i] * B[j] + A[4 * i + 1] * B[4 + j] + A[4 * i + 2] * B[8 + j] + A[4 * i + 3] * B[12 + j];
+}
+
+/* cp_poses(P (n,3), s (n,), angle, R0, R0K, R0K2 (3,3), ecp (4,4), has_ecp, end (4,4), has_end, inv_tool (4,4),
+ * base (4,4), has_base, tcp_out (n,4,4), flange_out (n,4,4)): the controlled frame [R(s) P] with the slerp
+ * R0 + sin(th) R0K + (1 - cos th) R0K2, th = s angle; with an ECP the TCP is ECP [R^T, -R^T p] (K_H_T^-1, the
+ * closed-form inverse); the last TCP is `end` when has_end; flange = Base (TCP Tool^-1). */
+static PyObject *k_cp_poses(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 15, "cp_poses")) return NULL;
+    Buf b[11];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    if (get_buf(args[1], &b[1], -1, 'd', 0, "s") < 0) goto done;
+    Py_ssize_t n = b[1].view.len / 8;
+    if (get_buf(args[0], &b[0], n * 3, 'd', 0, "P") < 0 || get_buf(args[3], &b[2], 9, 'd', 0, "R0") < 0 ||
+        get_buf(args[4], &b[3], 9, 'd', 0, "R0K") < 0 || get_buf(args[5], &b[4], 9, 'd', 0, "R0K2") < 0 ||
+        get_buf(args[6], &b[5], 16, 'd', 0, "ecp") < 0 || get_buf(args[8], &b[6], 16, 'd', 0, "end") < 0 ||
+        get_buf(args[10], &b[7], 16, 'd', 0, "inv_tool") < 0 || get_buf(args[11], &b[8], 16, 'd', 0, "base") < 0 ||
+        get_buf(args[13], &b[9], n * 16, 'd', 1, "tcp_out") < 0 ||
+        get_buf(args[14], &b[10], n * 16, 'd', 1, "flange_out") < 0)
+        goto done;
+    double angle = PyFloat_AsDouble(args[2]);
+    int has_ecp = PyObject_IsTrue(args[7]), has_end = PyObject_IsTrue(args[9]), has_base = PyObject_IsTrue(args[12]);
+    if (has_ecp < 0 || has_end < 0 || has_base < 0 || PyErr_Occurred()) goto done;
+    const double *P = D(b[0]), *s = D(b[1]), *R0 = D(b[2]), *R0K = D(b[3]), *R0K2 = D(b[4]), *ecp = D(b[5]);
+    const double *end = D(b[6]), *inv_tool = D(b[7]), *base = D(b[8]);
+    double *tcp = D(b[9]), *fl = D(b[10]);
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t k = 0; k < n; k++) {
+        double F[16], G[16], *tk = tcp + 16 * k;
+        double th = s[k] * angle, sn = sin(th), cs = 1.0 - cos(th);
+        for (int i = 0; i < 3; i++) {
+            for (int j = 0; j < 3; j++) F[4 * i + j] = R0[3 * i + j] + sn * R0K[3 * i + j] + cs * R0K2[3 * i + j];
+            F[4 * i + 3] = P[3 * k + i];
+        }
+        F[12] = F[13] = F[14] = 0.0;
+        F[15] = 1.0;
+        if (has_end && k == n - 1) {
+            memcpy(tk, end, 16 * sizeof(double));
+        } else if (has_ecp) { /* ECP @ [R^T, -R^T p] */
+            for (int i = 0; i < 3; i++) {
+                for (int j = 0; j < 3; j++) G[4 * i + j] = F[4 * j + i];
+                G[4 * i + 3] = -(F[i] * F[3] + F[4 + i] * F[7] + F[8 + i] * F[11]);
+            }
+            G[12] = G[13] = G[14] = 0.0;
+            G[15] = 1.0;
+            mul4(ecp, G, tk);
+        } else {
+            memcpy(tk, F, 16 * sizeof(double));
+        }
+        if (has_base) {
+            mul4(tk, inv_tool, G);
+            mul4(base, G, fl + 16 * k);
+        } else {
+            mul4(tk, inv_tool, fl + 16 * k);
+        }
+    }
+    Py_END_ALLOW_THREADS
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 11);
+    return ret;
+}
+
+/* path_clear(q (n,m), q_start (m,), lo (m,), hi (m,), limit (m,), cp) -> bool: every sample inside [lo, hi]
+ * (NaN is not) and, on a CP path, no joint moving more than limit from the sample before it. */
+static PyObject *k_path_clear(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 6, "path_clear")) return NULL;
+    Buf b[5];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    if (get_buf(args[1], &b[1], -1, 'd', 0, "q_start") < 0) goto done;
+    Py_ssize_t m = b[1].view.len / 8;
+    if (get_buf(args[0], &b[0], -1, 'd', 0, "q") < 0 || get_buf(args[2], &b[2], m, 'd', 0, "lo") < 0 ||
+        get_buf(args[3], &b[3], m, 'd', 0, "hi") < 0 || get_buf(args[4], &b[4], m, 'd', 0, "limit") < 0)
+        goto done;
+    if (m == 0 || b[0].view.len % (m * 8)) {
+        PyErr_SetString(PyExc_ValueError, "q: expected (n, m)");
+        goto done;
+    }
+    int cp = PyObject_IsTrue(args[5]);
+    if (cp < 0) goto done;
+    Py_ssize_t n = b[0].view.len / 8 / m;
+    const double *q = D(b[0]), *q_start = D(b[1]), *lo = D(b[2]), *hi = D(b[3]), *limit = D(b[4]);
+    int clear = 1;
+    for (Py_ssize_t k = 0; k < n && clear; k++)
+        for (Py_ssize_t j = 0; j < m; j++) {
+            double v = q[k * m + j];
+            if (!(v >= lo[j] && v <= hi[j])) {
+                clear = 0;
+                break;
+            }
+            if (cp) {
+                double prev = k == 0 ? q_start[j] : q[(k - 1) * m + j];
+                if (!(fabs(v - prev) <= limit[j])) {
+                    clear = 0;
+                    break;
+                }
+            }
+        }
+    ret = PyBool_FromLong(clear);
+done:
+    release(b, 5);
+    return ret;
+}
+
+static PyMethodDef methods[] = {
+    {"sw_path", (PyCFunction)(void (*)(void))k_sw_path, METH_FASTCALL, "spherical-wrist IK along a path"},
+    {"sw_target", (PyCFunction)(void (*)(void))k_sw_target, METH_FASTCALL, "spherical-wrist IK of one target"},
+    {"chain_fk", (PyCFunction)(void (*)(void))k_chain_fk, METH_FASTCALL, "serial-chain forward kinematics"},
+    {"xyzuvw", (PyCFunction)(void (*)(void))k_xyzuvw, METH_FASTCALL, "X, Y, Z, U, V, W of poses"},
+    {"trapezoid", (PyCFunction)(void (*)(void))k_trapezoid, METH_FASTCALL, "trapezoid time law samples"},
+    {"ptp", (PyCFunction)(void (*)(void))k_ptp, METH_FASTCALL, "PTP joint interpolation"},
+    {"cp_poses", (PyCFunction)(void (*)(void))k_cp_poses, METH_FASTCALL, "CP path TCP and flange poses"},
+    {"path_clear", (PyCFunction)(void (*)(void))k_path_clear, METH_FASTCALL, "joint path check, common case"},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_spel_kernels",
+                                    "Compiled loops over samples for spel (see spel/native.py).", -1, methods};
+
+PyMODINIT_FUNC PyInit__spel_kernels(void) {
+    PyObject *m = PyModule_Create(&module);
+    if (m && PyModule_AddStringConstant(m, "SOURCE_HASH", SPEL_KERNELS_HASH) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}
