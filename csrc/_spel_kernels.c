@@ -264,17 +264,24 @@ static double turn_with_flag_one(double angle, long flag, int which, double lo, 
     return first_has;
 }
 
-/* sw_target(T (4,4), q_ref (6,), c, hand_r, elbow_a, wrist_nf, j4f, has_j4f, j6f, has_j6f, lo (6,), hi (6,),
- * revolute_mask, out (6,)): one target pose, each revolute joint on the turn nearest q_ref inside its range,
- * J4/J6 on the turn their flag asks when given (SphericalWristSolver._solve_one). */
+/* sw_target(T (n,4,4), q_ref (6,), c, hand_r, elbow_a, wrist_nf, j4f, has_j4f, j6f, has_j6f, lo (6,), hi (6,),
+ * revolute_mask, out (n,6)): target poses, each on its own (not a path): every revolute joint on the turn nearest
+ * q_ref inside its range, J4/J6 on the turn their flag asks when given (SphericalWristSolver._solve_one, and
+ * _solve_block off a path). */
 static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     if (!nargs_ok(nargs, 14, "sw_target")) return NULL;
     Buf b[6];
     memset(b, 0, sizeof b);
     PyObject *ret = NULL;
-    if (get_buf(args[0], &b[0], 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
+    if (get_buf(args[13], &b[5], -1, 'd', 1, "out") < 0) goto done;
+    Py_ssize_t n = b[5].view.len / 8 / 6;
+    if (b[5].view.len != n * 6 * 8) {
+        PyErr_SetString(PyExc_ValueError, "out: expected (n, 6)");
+        goto done;
+    }
+    if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
         get_buf(args[2], &b[2], SW_NCONST, 'd', 0, "c") < 0 || get_buf(args[10], &b[3], 6, 'd', 0, "lo") < 0 ||
-        get_buf(args[11], &b[4], 6, 'd', 0, "hi") < 0 || get_buf(args[13], &b[5], 6, 'd', 1, "out") < 0)
+        get_buf(args[11], &b[4], 6, 'd', 0, "hi") < 0)
         goto done;
     int hand_r = PyObject_IsTrue(args[3]), elbow_a = PyObject_IsTrue(args[4]), wrist_nf = PyObject_IsTrue(args[5]);
     long j4f = PyLong_AsLong(args[6]);
@@ -283,17 +290,23 @@ static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t n
     int has6 = PyObject_IsTrue(args[9]);
     long mask = PyLong_AsLong(args[12]);
     if (hand_r < 0 || elbow_a < 0 || wrist_nf < 0 || has4 < 0 || has6 < 0 || PyErr_Occurred()) goto done;
-    const double *q_ref = D(b[1]), *c = D(b[2]), *lo = D(b[3]), *hi = D(b[4]);
-    double *q = D(b[5]);
-    sw_sample(D(b[0]), c, hand_r, elbow_a, wrist_nf, (q_ref[0] * DEG2RAD) * c[13], q_ref[3] * DEG2RAD, q);
-    for (int j = 0; j < 6; j++) {
-        if (j == 3 && has4)
-            q[j] = turn_with_flag_one(q[j], j4f, 4, lo[j], hi[j]);
-        else if (j == 5 && has6)
-            q[j] = turn_with_flag_one(q[j], j6f, 6, lo[j], hi[j]);
-        else if (mask & (1L << j))
-            q[j] = nearest_turn_one(q[j], q_ref[j], lo[j], hi[j]);
+    const double *T = D(b[0]), *q_ref = D(b[1]), *c = D(b[2]), *lo = D(b[3]), *hi = D(b[4]);
+    double *out = D(b[5]);
+    double q1_ref = (q_ref[0] * DEG2RAD) * c[13], q4_ref = q_ref[3] * DEG2RAD;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t k = 0; k < n; k++) {
+        double *q = out + 6 * k;
+        sw_sample(T + 16 * k, c, hand_r, elbow_a, wrist_nf, q1_ref, q4_ref, q);
+        for (int j = 0; j < 6; j++) {
+            if (j == 3 && has4)
+                q[j] = turn_with_flag_one(q[j], j4f, 4, lo[j], hi[j]);
+            else if (j == 5 && has6)
+                q[j] = turn_with_flag_one(q[j], j6f, 6, lo[j], hi[j]);
+            else if (mask & (1L << j))
+                q[j] = nearest_turn_one(q[j], q_ref[j], lo[j], hi[j]);
+        }
     }
+    Py_END_ALLOW_THREADS
     ret = Py_NewRef(Py_None);
 done:
     release(b, 6);

@@ -296,14 +296,16 @@ class SphericalWristSolver(Solver):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
         q_ref = np.asarray(q_ref, dtype=np.float64)
         cfg = (config or Config()).merged(self.config_of_cached(q_ref))
-        if len(T) == 1 and not path and self._principal_arm is not None:
+        if not path and self._principal_arm is not None:
             lo, hi = self._range_cols
-            q = spherical_wrist_target(T[0], q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
+            q = spherical_wrist_target(T, q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
                                        cfg.wrist == "NF", None if config is None else config.j4f,
                                        None if config is None else config.j6f, lo, hi, self._revolute_mask)
             # (the formulas of _solve_one compiled, spel.native; None when the kernels are off)
-            q = np.array([self._solve_one(T[0], q_ref, cfg, config)]) if q is None else q[None]
-            return q, ~np.isnan(q).any(axis=1)
+            if q is None and len(T) == 1:
+                q = np.array([self._solve_one(T[0], q_ref, cfg, config)])
+            if q is not None:
+                return q, ~np.isnan(q).any(axis=1)
         if path and self._principal_arm is not None:
             q = spherical_wrist_path(T, q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
                                      cfg.wrist == "NF", self._revolute_mask)
