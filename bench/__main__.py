@@ -8,6 +8,8 @@ benchmarks cannot rot). Every number is a rate or a ratio measured in this one r
 * motion: simulated seconds per wall second at dt = 1 ms, without a trace and with an .npz trace, for Go, Move,
   Arc3, Move ECP and Arc3 ECP on cx4, and Move on gx8 and ur5;
 * IK: closed-form solves per second in batch against Pinocchio CLIK solved per sample, in the same run;
+* the kernels' worth: each motion and IK rate also with the compiled kernels off (the numpy paths,
+  ``SPEL_NATIVE=0``), measured in the same run;
 * start-up: wall time of ``spel run`` on a one-line program;
 * memory: peak RSS of ``spel run`` on a 330 s program writing an .npz trace.
 
@@ -211,11 +213,14 @@ def main(argv=None) -> int:
     tiny = args.tiny
     rows: list[tuple[str, str, str]] = []
 
-    def row(name, value, target=""):
-        rows.append((name, value, target))
-        print(f"{name:<44} {value:>22}  {target}", flush=True)
+    from spel import native
 
-    print(f"{'benchmark':<44} {'measured':>22}  target")
+    def row(name, value, target="", numpy_value=""):
+        rows.append((name, value, numpy_value, target))
+        print(f"{name:<48} {value:>14} {numpy_value:>12}  {target}", flush=True)
+
+    print(native.status())
+    print(f"{'benchmark':<48} {'measured':>14} {'numpy paths':>12}  target")
     row("parse (lines/s)", f"{bench_parse(400 if tiny else 40000):,.0f}", ">= 20,000")
     row("interpreter (statements/s)", f"{bench_interpreter(200 if tiny else 100000):,.0f}", "")
     best = 1 if tiny else args.best
@@ -224,16 +229,32 @@ def main(argv=None) -> int:
         """The highest sim/wall ratio of ``best`` runs."""
         return max(sim / wall for sim, wall in (fn(*a, **kw) for _ in range(best)))
 
+    def both(fn, *a):
+        """(compiled kernels, numpy paths) of ``best_rate``; the numpy rate only where the kernels are built."""
+        on = best_rate(fn, *a)
+        if not native.available():
+            return on, None
+        with native.use_kernels(False):
+            return on, best_rate(fn, *a)
+
+    def fmt(rate, unit="x"):
+        return "" if rate is None else f"{rate:,.0f}{unit}"
+
     for name, robot, pair in MOTION_CASES:
         reps = 1 if tiny else 20
         target = ">= 5000x" if name == "Go" else (">= 1000x" if robot == "cx4" else "")
-        row(f"{name} on {robot}, no trace (sim s / wall s)", f"{best_rate(bench_motion, robot, pair, reps, False):,.0f}x",
-            target)
-        row(f"{name} on {robot}, .npz trace (sim s / wall s)", f"{best_rate(bench_motion, robot, pair, reps, True):,.0f}x",
-            ">= 500x" if robot == "cx4" and name != "Go" else "")
+        on, off = both(bench_motion, robot, pair, reps, False)
+        row(f"{name} on {robot}, no trace (sim s / wall s)", fmt(on), target, fmt(off))
+        on, off = both(bench_motion, robot, pair, reps, True)
+        row(f"{name} on {robot}, .npz trace (sim s / wall s)", fmt(on),
+            ">= 500x" if robot == "cx4" and name != "Go" else "", fmt(off))
     runs = [bench_ik(2000 if tiny else 200000, 20 if tiny else 500) for _ in range(best)]
     closed, clik = max(r[0] for r in runs), max(r[1] for r in runs)
-    row("IK closed form, batch (solves/s)", f"{closed:,.0f}", ">= 1,000,000")
+    closed_np = None
+    if native.available():
+        with native.use_kernels(False):
+            closed_np = max(bench_ik(2000 if tiny else 200000, 1)[0] for _ in range(best))
+    row("IK closed form, batch (solves/s)", f"{closed:,.0f}", ">= 1,000,000", fmt(closed_np, ""))
     row("IK Pinocchio CLIK per sample (solves/s)", f"{clik:,.0f}", "")
     row("IK closed form / CLIK per sample", f"{closed / clik:,.0f}x", ">= 20x")
     row("spel run start-up, one-line program (s)", f"{bench_startup(1 if tiny else 5):.3f}", "< 1.0")
@@ -243,10 +264,11 @@ def main(argv=None) -> int:
         load = os.getloadavg()[0]
         lines = ["# Benchmark results", "", f"Measured by `python -m bench` on {time.strftime('%Y-%m-%d')}, "
                  f"{os.cpu_count()} cores (load average {load:.1f} at the end: other work shares them), Python "
-                 f"{sys.version.split()[0]}; timed rates are the best of {best} runs of this one invocation. "
-                 "Before/after comparisons per CPU second: bench/NOTES.md.", "",
-                 "| benchmark | measured | target |", "| --- | --- | --- |"]
-        lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+                 f"{sys.version.split()[0]}; timed rates are the best of {best} runs of this one invocation; "
+                 f"{native.status()}. The numpy column is the same benchmark with the compiled kernels off "
+                 "(`SPEL_NATIVE=0`). Before/after comparisons and what each change gave: bench/NOTES.md.", "",
+                 "| benchmark | measured | numpy paths | target |", "| --- | --- | --- | --- |"]
+        lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
         Path(args.out).write_text("\n".join(lines) + "\n")
         print(f"wrote {args.out}")
     return 0

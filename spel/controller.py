@@ -187,8 +187,18 @@ class Controller:
         T = right_mul(self.robot.fk(self.q if q is None else q), self.tool_pose)
         return T if self._base_is_identity() else inv_pose(self.base) @ T
 
+    @property
+    def base(self) -> np.ndarray:
+        """The Base frame (4, 4) in the robot's absolute frame; replace it, do not change it in place."""
+        return self._base
+
+    @base.setter
+    def base(self, pose):
+        self._base = pose
+        self._base_identity = bool(np.array_equal(pose, _IDENTITY))
+
     def _base_is_identity(self) -> bool:
-        return self.base is _IDENTITY or np.array_equal(self.base, _IDENTITY)
+        return self._base_identity
 
     def config(self) -> Config:
         return self.robot.solver.config_of(self.q)

@@ -22,6 +22,10 @@ FLIP_JUMP = 30.0
 WRIST_SINGULAR_J5 = 5.0
 
 
+#: Tool^-1 by the bytes of the Tool pose (MotionRequest.inv_tool)
+_INV_TOOLS: dict = {}
+
+
 @dataclass(frozen=True)
 class Speeds:
     """Motion parameters in force (already capped by Power Low): PTP in % of max, CP in mm/s and deg/s.
@@ -96,10 +100,15 @@ class MotionRequest:
     naxes: int = 6  # CVMove: the Curve's number of axes (2, 3, 4, 6)
 
     def inv_tool(self) -> np.ndarray:
-        """Tool^-1 (TCP -> flange), computed once per request (C-contiguous)."""
-        inv_tool = self.__dict__.get("_inv_tool")
+        """Tool^-1 (TCP -> flange), C-contiguous; remembered for the last few Tool poses (every motion of a
+        program asks it of the same Tool)."""
+        key = np.asarray(self.tool, dtype=np.float64).tobytes()
+        inv_tool = _INV_TOOLS.get(key)
         if inv_tool is None:
-            inv_tool = self.__dict__["_inv_tool"] = np.ascontiguousarray(inv_pose(self.tool))
+            if len(_INV_TOOLS) >= 64:
+                _INV_TOOLS.clear()
+            inv_tool = _INV_TOOLS[key] = np.ascontiguousarray(inv_pose(self.tool))
+            inv_tool.flags.writeable = False
         return inv_tool
 
     def flange_from_tcp(self, T):

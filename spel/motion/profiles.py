@@ -79,4 +79,4 @@ def normalised_ptp(delta, vmax, amax, dmax) -> Trapezoid:
 
 
 def _floats(x) -> list:
-    return x.tolist() if isinstance(x, np.ndarray) else [float(v) for v in x]
+    return x.tolist() if isinstance(x, np.ndarray) else x if isinstance(x, list) else [float(v) for v in x]

@@ -31,8 +31,9 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
         raise err
     r, sp = req.robot, req.speeds
     delta = q1 - req.q0
-    dmax = r.amax * sp.decel / 100.0
-    prof = normalised_ptp(delta, r.vmax * sp.speed / 100.0, r.amax * sp.accel / 100.0, dmax)
+    vmax, amax = r.vmax.tolist(), r.amax.tolist()
+    prof = normalised_ptp(delta, [v * sp.speed / 100.0 for v in vmax], [a * sp.accel / 100.0 for a in amax],
+                          [a * sp.decel / 100.0 for a in amax])
     t, s = profile_samples(prof, req.dt)
     q = _interpolate(s, req.q0, q1, delta)
     p0 = req.tcp_from_joints(req.q0)[:3, 3]
@@ -42,7 +43,7 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
     q_start = req.q0.copy()
 
     def stop(k_idx):
-        return joint_stop(q, k_idx, q_start, req.dt, dmax)
+        return joint_stop(q, k_idx, q_start, req.dt, r.amax * sp.decel / 100.0)
 
     return finish(q, req.q0, r, req.dt, cp=False, duration=prof.duration, decel_start=prof.decel_start,
                   progress=s.copy(), travel=s * chord, stop=stop, length=chord)
