@@ -412,6 +412,277 @@ done:
     return ret;
 }
 
+/* ---- numeric IK (any serial chain) ------------------------------------------------------------------- */
+
+typedef struct {
+    long n, ident, prism;
+    const double *scale, *Mr, *Mt, *axes, *tipR, *tipt;
+    const long long *principal;
+} Chain;
+
+/* Tip pose (R row-major 3x3, p in m) of the chain at joints q (SI units) and, when J is given, the frame
+ * Jacobian (6 x n, row-major, rows v then w) in the tip's LOCAL frame, as Pinocchio's getFrameJacobian(LOCAL):
+ * a revolute joint's column is [z x (p_tip - o); z], a prismatic one's [z; 0], both turned into the tip frame. */
+static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt, double *J) {
+    double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, W[9], o[3 * 64], z[3 * 64];
+    double p0 = 0.0, p1 = 0.0, p2 = 0.0;
+    for (long i = 0; i < ch->n; i++) {
+        const double *t = ch->Mt + 3 * i, *M = ch->Mr + 9 * i, *ax = ch->axes + 3 * i;
+        p0 += R[0] * t[0] + R[1] * t[1] + R[2] * t[2];
+        p1 += R[3] * t[0] + R[4] * t[1] + R[5] * t[2];
+        p2 += R[6] * t[0] + R[7] * t[1] + R[8] * t[2];
+        if (!(ch->ident & (1L << i))) {
+            for (int r = 0; r < 3; r++)
+                for (int cc = 0; cc < 3; cc++)
+                    W[3 * r + cc] = R[3 * r] * M[cc] + R[3 * r + 1] * M[3 + cc] + R[3 * r + 2] * M[6 + cc];
+            memcpy(R, W, sizeof R);
+        }
+        double a0 = ax[0], a1 = ax[1], a2 = ax[2], qi = q[i];
+        o[3 * i] = p0;
+        o[3 * i + 1] = p1;
+        o[3 * i + 2] = p2;
+        z[3 * i] = R[0] * a0 + R[1] * a1 + R[2] * a2;
+        z[3 * i + 1] = R[3] * a0 + R[4] * a1 + R[5] * a2;
+        z[3 * i + 2] = R[6] * a0 + R[7] * a1 + R[8] * a2;
+        if (ch->prism & (1L << i)) {
+            p0 += z[3 * i] * qi;
+            p1 += z[3 * i + 1] * qi;
+            p2 += z[3 * i + 2] * qi;
+            continue;
+        }
+        double c = cos(qi), sn = sin(qi);
+        long long pk = ch->principal[i];
+        if (pk >= 0 && pk < 3) {
+            sn = sn * (a0 + a1 + a2);
+            int ia = (int)((pk + 1) % 3), ib = (int)((pk + 2) % 3);
+            for (int r = 0; r < 3; r++) {
+                double ca = R[3 * r + ia], cb = R[3 * r + ib];
+                R[3 * r + ia] = c * ca + sn * cb;
+                R[3 * r + ib] = c * cb - sn * ca;
+            }
+        } else {
+            double v = 1.0 - c;
+            double G[9] = {c + v * a0 * a0, v * a0 * a1 - sn * a2, v * a0 * a2 + sn * a1,
+                           v * a1 * a0 + sn * a2, c + v * a1 * a1, v * a1 * a2 - sn * a0,
+                           v * a2 * a0 - sn * a1, v * a2 * a1 + sn * a0, c + v * a2 * a2};
+            for (int r = 0; r < 3; r++)
+                for (int cc = 0; cc < 3; cc++)
+                    W[3 * r + cc] = R[3 * r] * G[cc] + R[3 * r + 1] * G[3 + cc] + R[3 * r + 2] * G[6 + cc];
+            memcpy(R, W, sizeof R);
+        }
+    }
+    const double *tt = ch->tipt, *tR = ch->tipR;
+    pt[0] = p0 + (R[0] * tt[0] + R[1] * tt[1] + R[2] * tt[2]);
+    pt[1] = p1 + (R[3] * tt[0] + R[4] * tt[1] + R[5] * tt[2]);
+    pt[2] = p2 + (R[6] * tt[0] + R[7] * tt[1] + R[8] * tt[2]);
+    for (int r = 0; r < 3; r++)
+        for (int cc = 0; cc < 3; cc++)
+            Rt[3 * r + cc] = R[3 * r] * tR[cc] + R[3 * r + 1] * tR[3 + cc] + R[3 * r + 2] * tR[6 + cc];
+    if (!J) return;
+    long n = ch->n;
+    for (long i = 0; i < n; i++) {
+        double zx = z[3 * i], zy = z[3 * i + 1], zz = z[3 * i + 2], v[3], w[3];
+        if (ch->prism & (1L << i)) {
+            v[0] = zx;
+            v[1] = zy;
+            v[2] = zz;
+            w[0] = w[1] = w[2] = 0.0;
+        } else {
+            double dx = pt[0] - o[3 * i], dy = pt[1] - o[3 * i + 1], dz = pt[2] - o[3 * i + 2];
+            v[0] = zy * dz - zz * dy;
+            v[1] = zz * dx - zx * dz;
+            v[2] = zx * dy - zy * dx;
+            w[0] = zx;
+            w[1] = zy;
+            w[2] = zz;
+        }
+        for (int r = 0; r < 3; r++) { /* R_tip^T v, R_tip^T w */
+            J[r * n + i] = Rt[r] * v[0] + Rt[3 + r] * v[1] + Rt[6 + r] * v[2];
+            J[(3 + r) * n + i] = Rt[r] * w[0] + Rt[3 + r] * w[1] + Rt[6 + r] * w[2];
+        }
+    }
+}
+
+/* log of a rotation (row-major 3x3) as a rotation vector, angle in [0, pi] (Pinocchio's log3 branches). */
+static void log3(const double *R, double *w, double *theta) {
+    double tr = R[0] + R[4] + R[8];
+    double c = clamp1((tr - 1.0) / 2.0), th = acos(c);
+    double vx = R[7] - R[5], vy = R[2] - R[6], vz = R[3] - R[1];
+    *theta = th;
+    if (th < 1e-4) { /* theta / (2 sin theta) = (1 + theta^2 / 6) / 2 + O(theta^4) */
+        double f = 0.5 * (1.0 + th * th / 6.0);
+        w[0] = f * vx;
+        w[1] = f * vy;
+        w[2] = f * vz;
+    } else if (3.141592653589793 - th < 1e-6) { /* near pi: the axis from the symmetric part */
+        int i = 0;
+        if ((R[4] + 1.0) > (R[0] + 1.0)) i = 1;
+        if ((R[8] + 1.0) > (R[3 * i + i] + 1.0)) i = 2;
+        double m[3] = {(R[i] + (i == 0)) / 2.0, (R[3 + i] + (i == 1)) / 2.0, (R[6 + i] + (i == 2)) / 2.0};
+        double d = sqrt(m[i] > 1e-300 ? m[i] : 1e-300);
+        double ax = m[0] / d, ay = m[1] / d, az = m[2] / d, nrm = sqrt(ax * ax + ay * ay + az * az);
+        if (vx * ax + vy * ay + vz * az < 0) nrm = -nrm; /* the sign from the skew part */
+        w[0] = ax / nrm * th;
+        w[1] = ay / nrm * th;
+        w[2] = az / nrm * th;
+    } else {
+        double f = th / (2.0 * sin(th));
+        w[0] = f * vx;
+        w[1] = f * vy;
+        w[2] = f * vz;
+    }
+}
+
+/* log6 of the pose (R, p): [v; w] with w = log3(R), v = alpha p - w x p / 2 + beta (w . p) w (Pinocchio). */
+static void log6(const double *R, const double *p, double *e) {
+    double w[3], th;
+    log3(R, w, &th);
+    double alpha, beta, t2 = th * th;
+    if (th < 1e-4) {
+        alpha = 1.0 - t2 / 12.0 - t2 * t2 / 720.0;
+        beta = 1.0 / 12.0 + t2 / 720.0;
+    } else {
+        double st = sin(th), ct = cos(th);
+        alpha = th * st / (2.0 * (1.0 - ct));
+        beta = 1.0 / t2 - st / (2.0 * th * (1.0 - ct));
+    }
+    double wp = w[0] * p[0] + w[1] * p[1] + w[2] * p[2];
+    double cx = w[1] * p[2] - w[2] * p[1], cy = w[2] * p[0] - w[0] * p[2], cz = w[0] * p[1] - w[1] * p[0];
+    e[0] = alpha * p[0] - 0.5 * cx + beta * wp * w[0];
+    e[1] = alpha * p[1] - 0.5 * cy + beta * wp * w[1];
+    e[2] = alpha * p[2] - 0.5 * cz + beta * wp * w[2];
+    e[3] = w[0];
+    e[4] = w[1];
+    e[5] = w[2];
+}
+
+/* x = A^-1 b for a symmetric positive definite 6x6 A (row-major), by Cholesky; 0 when it is not SPD. */
+static int spd_solve6(const double *A, const double *b, double *x) {
+    double L[36] = {0};
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j <= i; j++) {
+            double s = A[6 * i + j];
+            for (int k = 0; k < j; k++) s -= L[6 * i + k] * L[6 * j + k];
+            if (i == j) {
+                if (!(s > 0.0)) return 0;
+                L[6 * i + i] = sqrt(s);
+            } else {
+                L[6 * i + j] = s / L[6 * j + j];
+            }
+        }
+    double y[6];
+    for (int i = 0; i < 6; i++) {
+        double s = b[i];
+        for (int k = 0; k < i; k++) s -= L[6 * i + k] * y[k];
+        y[i] = s / L[6 * i + i];
+    }
+    for (int i = 5; i >= 0; i--) {
+        double s = y[i];
+        for (int k = i + 1; k < 6; k++) s -= L[6 * k + i] * x[k];
+        x[i] = s / L[6 * i + i];
+    }
+    return 1;
+}
+
+/* numeric_ik(T (N,4,4) mm, q_ref (n,) SPEL units, n, scale, Mr, ident_mask, Mt, axes, prismatic_mask, principal,
+ * tipR, tipt, mm_per_m, lo (n,), hi (n,) SPEL units, tol, damping, iterations, out (N,n)):
+ * NumericSolver.solve: damped least squares on the LOCAL frame Jacobian, each sample started from the one
+ * before it (the first from q_ref), solved when |log6(oMf^-1 target)| < tol (m, rad); a sample that does not
+ * converge in `iterations` steps and every sample after it stay NaN. Joints clipped to [lo, hi] each step. */
+static PyObject *k_numeric_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 19, "numeric_ik")) return NULL;
+    Buf b[12];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    long n = PyLong_AsLong(args[2]);
+    if (PyErr_Occurred()) return NULL;
+    if (n <= 0 || n > 62) {
+        PyErr_SetString(PyExc_ValueError, "numeric_ik: 1 to 62 joints");
+        return NULL;
+    }
+    if (get_buf(args[18], &b[11], -1, 'd', 1, "out") < 0) goto done;
+    Py_ssize_t ns = b[11].view.len / 8 / n;
+    if (b[11].view.len != ns * n * 8) {
+        PyErr_SetString(PyExc_ValueError, "out: expected (N, n)");
+        goto done;
+    }
+    if (get_buf(args[0], &b[0], ns * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], n, 'd', 0, "q_ref") < 0 ||
+        get_buf(args[3], &b[2], n, 'd', 0, "scale") < 0 || get_buf(args[4], &b[3], n * 9, 'd', 0, "Mr") < 0 ||
+        get_buf(args[6], &b[4], n * 3, 'd', 0, "Mt") < 0 || get_buf(args[7], &b[5], n * 3, 'd', 0, "axes") < 0 ||
+        get_buf(args[9], &b[6], n, 'q', 0, "principal") < 0 || get_buf(args[10], &b[7], 9, 'd', 0, "tipR") < 0 ||
+        get_buf(args[11], &b[8], 3, 'd', 0, "tipt") < 0 || get_buf(args[13], &b[9], n, 'd', 0, "lo") < 0 ||
+        get_buf(args[14], &b[10], n, 'd', 0, "hi") < 0)
+        goto done;
+    Chain ch;
+    ch.n = n;
+    ch.ident = PyLong_AsLong(args[5]);
+    ch.prism = PyLong_AsLong(args[8]);
+    double mm = PyFloat_AsDouble(args[12]), tol = PyFloat_AsDouble(args[15]), damping = PyFloat_AsDouble(args[16]);
+    long iterations = PyLong_AsLong(args[17]);
+    if (PyErr_Occurred()) goto done;
+    ch.scale = D(b[2]);
+    ch.Mr = D(b[3]);
+    ch.Mt = D(b[4]);
+    ch.axes = D(b[5]);
+    ch.principal = Q(b[6]);
+    ch.tipR = D(b[7]);
+    ch.tipt = D(b[8]);
+    const double *T = D(b[0]), *q_ref = D(b[1]), *lo_u = D(b[9]), *hi_u = D(b[10]);
+    double *out = D(b[11]);
+    double q[64], lo[64], hi[64], J[6 * 64];
+    for (long i = 0; i < n; i++) {
+        q[i] = q_ref[i] * ch.scale[i];
+        lo[i] = lo_u[i] * ch.scale[i];
+        hi[i] = hi_u[i] * ch.scale[i];
+    }
+    for (Py_ssize_t k = 0; k < ns * n; k++) out[k] = NAN;
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t k = 0; k < ns; k++) {
+        const double *Tk = T + 16 * k;
+        double TR[9] = {Tk[0], Tk[1], Tk[2], Tk[4], Tk[5], Tk[6], Tk[8], Tk[9], Tk[10]};
+        double Tp[3] = {Tk[3] / mm, Tk[7] / mm, Tk[11] / mm};
+        int converged = 0;
+        for (long it = 0; it < iterations; it++) {
+            double R[9], p[3], M[9], d[3], e[6];
+            chain_pose(&ch, q, R, p, J);
+            /* oMf^-1 target = [R^T TR, R^T (Tp - p)] */
+            for (int r = 0; r < 3; r++)
+                for (int cc = 0; cc < 3; cc++)
+                    M[3 * r + cc] = R[r] * TR[cc] + R[3 + r] * TR[3 + cc] + R[6 + r] * TR[6 + cc];
+            double dx = Tp[0] - p[0], dy = Tp[1] - p[1], dz = Tp[2] - p[2];
+            for (int r = 0; r < 3; r++) d[r] = R[r] * dx + R[3 + r] * dy + R[6 + r] * dz;
+            log6(M, d, e);
+            double en = 0.0;
+            for (int r = 0; r < 6; r++) en += e[r] * e[r];
+            if (sqrt(en) < tol) {
+                converged = 1;
+                break;
+            }
+            double A[36], x[6];
+            for (int r = 0; r < 6; r++)
+                for (int cc = 0; cc < 6; cc++) {
+                    double sacc = 0.0;
+                    for (long i = 0; i < n; i++) sacc += J[r * n + i] * J[cc * n + i];
+                    A[6 * r + cc] = sacc + (r == cc ? damping : 0.0);
+                }
+            if (!spd_solve6(A, e, x)) break;
+            for (long i = 0; i < n; i++) {
+                double dq = 0.0;
+                for (int r = 0; r < 6; r++) dq += J[r * n + i] * x[r];
+                double v = q[i] + dq;
+                q[i] = v < lo[i] ? lo[i] : (v > hi[i] ? hi[i] : v);
+            }
+        }
+        if (!converged) break; /* this sample and the rest stay NaN */
+        for (long i = 0; i < n; i++) out[k * n + i] = q[i] / ch.scale[i];
+    }
+    Py_END_ALLOW_THREADS
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 12);
+    return ret;
+}
+
 /* xyzuvw(T (n,4,4), gimbal_eps, out (n,6)): X, Y, Z (mm), U, V, W (deg) as frames.xyzuvw_from_pose: V in
  * [-90, 90]; at gimbal lock (|cos V| < gimbal_eps) U = 0 and W carries the rotation; -0.0 becomes 0.0. */
 static PyObject *k_xyzuvw(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
@@ -632,6 +903,7 @@ static PyMethodDef methods[] = {
     {"sw_path", (PyCFunction)(void (*)(void))k_sw_path, METH_FASTCALL, "spherical-wrist IK along a path"},
     {"sw_target", (PyCFunction)(void (*)(void))k_sw_target, METH_FASTCALL, "spherical-wrist IK of one target"},
     {"chain_fk", (PyCFunction)(void (*)(void))k_chain_fk, METH_FASTCALL, "serial-chain forward kinematics"},
+    {"numeric_ik", (PyCFunction)(void (*)(void))k_numeric_ik, METH_FASTCALL, "damped least squares IK, any chain"},
     {"xyzuvw", (PyCFunction)(void (*)(void))k_xyzuvw, METH_FASTCALL, "X, Y, Z, U, V, W of poses"},
     {"trapezoid", (PyCFunction)(void (*)(void))k_trapezoid, METH_FASTCALL, "trapezoid time law samples"},
     {"ptp", (PyCFunction)(void (*)(void))k_ptp, METH_FASTCALL, "PTP joint interpolation"},

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import SpelError
 from .frames import inv_pose, rot_from_axis_angle
-from .kernels import _mask, spherical_wrist_constants, spherical_wrist_path, spherical_wrist_target
+from .kernels import _mask, numeric_ik, spherical_wrist_constants, spherical_wrist_path, spherical_wrist_target
 
 #: Below this distance (mm) from J1's axis the wrist centre is at the shoulder singularity.
 SHOULDER_EPS = 1e-6
@@ -543,10 +543,14 @@ class NumericSolver(Solver):
     """Damped least squares on Pinocchio's frame Jacobian (any URDF), warm-started along a path.
 
     Per iteration one kinematic pass (``computeJointJacobians``) gives both the tip pose and its Jacobian. On a
-    path each sample starts from the linear extrapolation of the two samples before it (a motion sampled at 1 ms
-    is smooth), which usually leaves a single Newton step; a target starts from the reference joints. A sample
-    is solved when the pose error (log6, m and rad) is below ``TOL``; different starts therefore give joints
-    that agree to about ``TOL`` (rad), not to the last bit (docs/semantics.md, "Performance").
+    path each sample starts from the sample before it (``EXTRAPOLATE``: from the linear extrapolation of the two
+    before it), which usually leaves one or two Newton steps; a target starts from the reference joints. A
+    sample is solved when the pose error (log6, m and rad) is below ``TOL``; different starts therefore give
+    joints that agree to about ``TOL`` (rad), not to the last bit (docs/semantics.md, "Performance").
+
+    With the compiled kernels (spel.native) path samples run the same iteration in C on the model's joint chain
+    (the LOCAL frame Jacobian from the joint axes, Pinocchio's log6 formulas, a Cholesky solve): 20x faster,
+    the same joints within 1e-12 deg on smooth paths. Targets always run on Pinocchio (see ``solve``).
     """
 
     ITERATIONS = 200
@@ -564,6 +568,15 @@ class NumericSolver(Solver):
         from . import units
 
         r = self.robot
+        if path and not self.EXTRAPOLATE:
+            # Path samples (each starts next to its solution: one or two steps) run the same iteration compiled
+            # (spel.native) on the model's chain. A target stays on Pinocchio: from a far start the iteration
+            # can wander chaotically before it converges, and there the last-bit differences of another
+            # implementation grow into another iteration count, or none within ITERATIONS.
+            q = numeric_ik(np.asarray(T, dtype=np.float64).reshape(-1, 4, 4), q_ref, r._fk_kernel_args,
+                           r.range[:, 0], r.range[:, 1], self.TOL, self.DAMPING, self.ITERATIONS)
+            if q is not None:
+                return q, ~np.isnan(q).any(axis=1)
         model = r.pin_model
         data, fid = r._pin_data()
         local = pin.ReferenceFrame.LOCAL

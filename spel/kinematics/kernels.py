@@ -65,6 +65,22 @@ def chain_fk(q, chain_args):
     return out
 
 
+def numeric_ik(T, q_ref, chain_args, lo, hi, tol: float, damping: float, iterations: int):
+    """Joints (N, n) in SPEL units of Tool 0 poses T (N, 4, 4) by damped least squares on the chain
+    ``chain_args`` (as :func:`chain_fk`), each sample started from the one before it (the first from
+    ``q_ref``), within the joint range [lo, hi]; a sample that does not converge within ``iterations`` steps and
+    every one after it are NaN. None when the kernels are off."""
+    k = native.kernels()
+    if k is None:
+        return None
+    T = np.ascontiguousarray(T, dtype=np.float64)
+    out = np.empty((len(T), len(q_ref)))
+    n, *rest = chain_args
+    k.numeric_ik(T, np.ascontiguousarray(q_ref, dtype=np.float64), n, *rest, np.ascontiguousarray(lo, dtype=np.float64),
+                 np.ascontiguousarray(hi, dtype=np.float64), float(tol), float(damping), int(iterations), out)
+    return out
+
+
 def xyzuvw_of(T, gimbal_eps: float):
     """(N, 6) X, Y, Z (mm), U, V, W (deg) of poses T (N, 4, 4). None when the kernels are off."""
     k = native.kernels()
