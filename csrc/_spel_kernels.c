@@ -184,6 +184,24 @@ static void sw_sample(const double *F, const double *c, int hand_r, int elbow_a,
     q[5] = (sigma6 * c6) * RAD2DEG;
 }
 
+/* Revolute columns made continuous along a path from q_ref (the unwrap of sw_path), for an (n, m) array. */
+static void unwrap_columns(double *q, Py_ssize_t n, int m, const double *q_ref, long mask) {
+    for (int j = 0; j < m; j++) {
+        if (!(mask & (1L << j))) continue;
+        double prev = q_ref[j], corr = 0.0;
+        for (Py_ssize_t k = 0; k < n; k++) {
+            double v = q[m * k + j], dd = v - prev;
+            prev = v;
+            if (!(fabs(dd) < 180.0)) {
+                double ddmod = py_mod(dd + 180.0, 360.0) - 180.0;
+                if (ddmod == -180.0 && dd > 0) ddmod = 180.0;
+                corr += ddmod - dd;
+            }
+            if (corr != 0.0) q[m * k + j] = v + corr;
+        }
+    }
+}
+
 /* sw_path(F (n,4,4), q_ref (6,), c (40,), hand_r, elbow_a, wrist_nf, unwrap_mask, out (n,6)):
  * joints on one branch, made continuous along the path from q_ref on the columns in unwrap_mask (bit j), as
  * unwrap_path (np.unwrap with period 360 on the columns that wrap; NaN and all after it stay NaN). */
@@ -209,20 +227,7 @@ static PyObject *k_sw_path(PyObject *self, PyObject *const *args, Py_ssize_t nar
     double q1_ref = (q_ref[0] * DEG2RAD) * c[13], q4_ref = q_ref[3] * DEG2RAD;
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t k = 0; k < n; k++) sw_sample(F + 16 * k, c, hand_r, elbow_a, wrist_nf, q1_ref, q4_ref, q + 6 * k);
-    for (int j = 0; j < 6; j++) {
-        if (!(mask & (1L << j))) continue;
-        double prev = q_ref[j], corr = 0.0;
-        for (Py_ssize_t k = 0; k < n; k++) {
-            double v = q[6 * k + j], dd = v - prev;
-            prev = v;
-            if (!(fabs(dd) < 180.0)) {
-                double ddmod = py_mod(dd + 180.0, 360.0) - 180.0;
-                if (ddmod == -180.0 && dd > 0) ddmod = 180.0;
-                corr += ddmod - dd;
-            }
-            if (corr != 0.0) q[6 * k + j] = v + corr;
-        }
-    }
+    unwrap_columns(q, n, 6, q_ref, mask);
     Py_END_ALLOW_THREADS
     ret = Py_NewRef(Py_None);
 done:
@@ -307,6 +312,64 @@ static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t n
         }
     }
     Py_END_ALLOW_THREADS
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 6);
+    return ret;
+}
+
+/* ---- SCARA IK ----------------------------------------------------------------------------------------- */
+
+/* scara(T (n,4,4), q_ref (4,), c (10,): J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs; hand_l,
+ * path, revolute_mask, lo (4,), hi (4,), out (n,4)): ScaraSolver.solve: J1, J2 from the XY of the
+ * quill, J3 from Z, J4 from U; NaN where out of reach or tilted; on a path the revolute joints made continuous
+ * from q_ref, else each on the turn nearest q_ref inside [lo, hi]. */
+static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 9, "scara")) return NULL;
+    Buf b[6];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    if (get_buf(args[8], &b[5], -1, 'd', 1, "out") < 0) goto done;
+    Py_ssize_t n = b[5].view.len / 8 / 4;
+    if (b[5].view.len != n * 4 * 8) {
+        PyErr_SetString(PyExc_ValueError, "out: expected (n, 4)");
+        goto done;
+    }
+    if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 4, 'd', 0, "q_ref") < 0 ||
+        get_buf(args[2], &b[2], 10, 'd', 0, "c") < 0 || get_buf(args[6], &b[3], 4, 'd', 0, "lo") < 0 ||
+        get_buf(args[7], &b[4], 4, 'd', 0, "hi") < 0)
+        goto done;
+    int hand_l = PyObject_IsTrue(args[3]), path = PyObject_IsTrue(args[4]);
+    long mask = PyLong_AsLong(args[5]);
+    if (hand_l < 0 || path < 0 || PyErr_Occurred()) goto done;
+    const double *T = D(b[0]), *q_ref = D(b[1]), *c = D(b[2]), *lo = D(b[3]), *hi = D(b[4]);
+    double *q = D(b[5]);
+    double c1x = c[0], c1y = c[1], a1 = c[2], a2 = c[3], z0 = c[4], u0 = c[5];
+    double s0 = c[6], s1 = c[7], s2 = c[8], s3 = c[9];
+    for (Py_ssize_t k = 0; k < n; k++) {
+        const double *t = T + 16 * k;
+        double *o = q + 4 * k;
+        double x = t[3] - c1x, y = t[7] - c1y;
+        double c2 = (x * x + y * y - a1 * a1 - a2 * a2) / (2 * a1 * a2);
+        int reach = fabs(c2) <= 1.0 + 1e-12;
+        double th2 = acos(clamp1(c2)) * (hand_l ? 1.0 : -1.0);
+        double th1 = atan2(y, x) - atan2(a2 * sin(th2), a1 + a2 * cos(th2));
+        double u = atan2(t[4], t[0]) * RAD2DEG;
+        double q1d = th1 * RAD2DEG, q2d = th2 * RAD2DEG;
+        double q4 = u - u0 - q1d - q2d;
+        o[0] = q1d * s0;
+        o[1] = q2d * s1;
+        o[2] = (t[11] - z0) * s2;
+        o[3] = q4 * s3;
+        if (!reach || fabs(t[10] - 1.0) > 1e-9) o[0] = o[1] = o[2] = o[3] = NAN; /* a SCARA tool has no tilt */
+    }
+    if (path) {
+        unwrap_columns(q, n, 4, q_ref, mask);
+    } else {
+        for (Py_ssize_t k = 0; k < n; k++)
+            for (int j = 0; j < 4; j++)
+                if (mask & (1L << j)) q[4 * k + j] = nearest_turn_one(q[4 * k + j], q_ref[j], lo[j], hi[j]);
+    }
     ret = Py_NewRef(Py_None);
 done:
     release(b, 6);
@@ -902,6 +965,7 @@ done:
 static PyMethodDef methods[] = {
     {"sw_path", (PyCFunction)(void (*)(void))k_sw_path, METH_FASTCALL, "spherical-wrist IK along a path"},
     {"sw_target", (PyCFunction)(void (*)(void))k_sw_target, METH_FASTCALL, "spherical-wrist IK of one target"},
+    {"scara", (PyCFunction)(void (*)(void))k_scara, METH_FASTCALL, "SCARA IK, path or targets"},
     {"chain_fk", (PyCFunction)(void (*)(void))k_chain_fk, METH_FASTCALL, "serial-chain forward kinematics"},
     {"numeric_ik", (PyCFunction)(void (*)(void))k_numeric_ik, METH_FASTCALL, "damped least squares IK, any chain"},
     {"xyzuvw", (PyCFunction)(void (*)(void))k_xyzuvw, METH_FASTCALL, "X, Y, Z, U, V, W of poses"},

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..errors import SpelError
 from .frames import inv_pose, rot_from_axis_angle
-from .kernels import _mask, numeric_ik, spherical_wrist_constants, spherical_wrist_path, spherical_wrist_target
+from .kernels import _mask, numeric_ik, scara, spherical_wrist_constants, spherical_wrist_path, spherical_wrist_target
 
 #: Below this distance (mm) from J1's axis the wrist centre is at the shoulder singularity.
 SHOULDER_EPS = 1e-6
@@ -150,6 +150,23 @@ class Solver:
         if rev is None:
             rev = self.__dict__["_rev"] = np.flatnonzero(~np.asarray(self.robot.prismatic))
         return rev
+
+    @property
+    def _range_cols(self):
+        """(lower, upper) joint limits as two contiguous arrays."""
+        r = self.__dict__.get("_rc")
+        if r is None:
+            r = self.__dict__["_rc"] = (np.ascontiguousarray(self.robot.range[:, 0]),
+                                        np.ascontiguousarray(self.robot.range[:, 1]))
+        return r
+
+    @property
+    def _revolute_mask(self) -> int:
+        """Bit j set for each revolute joint (turned, and made continuous along a path, by the kernels)."""
+        m = self.__dict__.get("_um")
+        if m is None:
+            m = self.__dict__["_um"] = _mask(~np.asarray(self.robot.prismatic, dtype=bool))
+        return m
 
     def config_of_cached(self, q) -> Config:
         """``config_of(q)``, remembered for the last few joint vectors (every motion asks it of its start)."""
@@ -416,23 +433,6 @@ class SphericalWristSolver(Solver):
         return c
 
     @property
-    def _range_cols(self):
-        """(lower, upper) joint limits as two contiguous arrays."""
-        r = self.__dict__.get("_rc")
-        if r is None:
-            r = self.__dict__["_rc"] = (np.ascontiguousarray(self.robot.range[:, 0]),
-                                        np.ascontiguousarray(self.robot.range[:, 1]))
-        return r
-
-    @property
-    def _revolute_mask(self) -> int:
-        """Bit j set for each revolute joint (turned, and made continuous along a path, by the kernels)."""
-        m = self.__dict__.get("_um")
-        if m is None:
-            m = self.__dict__["_um"] = _mask(~np.asarray(self.robot.prismatic, dtype=bool))
-        return m
-
-    @property
     def _v_list(self):
         return self._lists()["v"]
 
@@ -517,10 +517,22 @@ class ScaraSolver(Solver):
     def config_of(self, q) -> Config:
         return Config(hand="L" if q[1] * self.signs[1] > 0 else "R")
 
+    @property
+    def _kernel_consts(self) -> np.ndarray:
+        c = self.__dict__.get("_kc")
+        if c is None:
+            c = self.__dict__["_kc"] = np.array([*self.c1, self.a1, self.a2, self.z0, self.u0, *self.signs],
+                                                dtype=np.float64)
+        return c
+
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
         q_ref = np.asarray(q_ref, dtype=np.float64)
         cfg = (config or Config()).merged(self.config_of_cached(q_ref))
+        lo, hi = self._range_cols
+        q = scara(T, q_ref, self._kernel_consts, cfg.hand == "L", path, self._revolute_mask, lo, hi)
+        if q is not None:  # the same formulas in one compiled loop (spel.native)
+            return q, ~np.isnan(q).any(axis=1)
         x, y = T[:, 0, 3] - self.c1[0], T[:, 1, 3] - self.c1[1]
         c2 = (x * x + y * y - self.a1 ** 2 - self.a2 ** 2) / (2 * self.a1 * self.a2)
         reach = np.abs(c2) <= 1.0 + 1e-12

@@ -53,6 +53,20 @@ def spherical_wrist_target(T, q_ref, consts, hand_r: bool, elbow_a: bool, wrist_
     return out
 
 
+def scara(T, q_ref, consts, hand_l: bool, path: bool, revolute_mask: int, lo, hi):
+    """Joints (N, 4) of SCARA quill poses T (N, 4, 4) on one hand (``ScaraSolver.solve``): NaN out of reach
+    or tilted; on a path the revolute joints made continuous from ``q_ref``, else each on the turn nearest it
+    inside [lo, hi]. ``consts``: J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs. None when the
+    kernels are off."""
+    k = native.kernels()
+    if k is None:
+        return None
+    T = np.ascontiguousarray(T, dtype=np.float64)
+    out = np.empty((len(T), 4))
+    k.scara(T, np.ascontiguousarray(q_ref, dtype=np.float64), consts, hand_l, path, revolute_mask, lo, hi, out)
+    return out
+
+
 def chain_fk(q, chain_args):
     """Tool 0 poses (N, 4, 4) in mm for joints q (N, n) in SPEL units of the chain ``chain_args`` (built by
     ``RobotModel._fk_kernel_args``). None when the kernels are off."""
