@@ -15,9 +15,23 @@ from .frontends import FRONTENDS
 BUG_NOTE = "internal error: this is a bug in spel, please report it with the program that caused it"
 
 
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    from . import native
+
+    try:
+        v = version("spel")
+    except PackageNotFoundError:  # a source tree that was never installed
+        v = "(not installed)"
+    return f"spel {v}; {native.status()}"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="spel", description="Emulator for Epson RC+ SPEL+ programs")
     parser.add_argument("--debug", action="store_true", help="show Python tracebacks of internal errors")
+    parser.add_argument("--version", action="version", version=_version(),
+                        help="print the version and whether the compiled kernels run")
     sub = parser.add_subparsers(dest="cmd", required=True)
     for name in FRONTENDS:
         try:
