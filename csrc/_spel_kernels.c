@@ -185,9 +185,9 @@ static void sw_sample(const double *F, const double *c, int hand_r, int elbow_a,
 }
 
 /* Revolute columns made continuous along a path from q_ref (the unwrap of sw_path), for an (n, m) array. */
-static void unwrap_columns(double *q, Py_ssize_t n, int m, const double *q_ref, long mask) {
+static void unwrap_columns(double *q, Py_ssize_t n, int m, const double *q_ref, long long mask) {
     for (int j = 0; j < m; j++) {
-        if (!(mask & (1L << j))) continue;
+        if (!(mask & (1LL << j))) continue;
         double prev = q_ref[j], corr = 0.0;
         for (Py_ssize_t k = 0; k < n; k++) {
             double v = q[m * k + j], dd = v - prev;
@@ -220,7 +220,7 @@ static PyObject *k_sw_path(PyObject *self, PyObject *const *args, Py_ssize_t nar
         get_buf(args[2], &b[2], SW_NCONST, 'd', 0, "c") < 0)
         goto done;
     int hand_r = PyObject_IsTrue(args[3]), elbow_a = PyObject_IsTrue(args[4]), wrist_nf = PyObject_IsTrue(args[5]);
-    long mask = PyLong_AsLong(args[6]);
+    long long mask = PyLong_AsLongLong(args[6]);
     if (hand_r < 0 || elbow_a < 0 || wrist_nf < 0 || PyErr_Occurred()) goto done;
     const double *F = D(b[0]), *q_ref = D(b[1]), *c = D(b[2]);
     double *q = D(b[3]);
@@ -293,7 +293,7 @@ static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t n
     int has4 = PyObject_IsTrue(args[7]);
     long j6f = PyLong_AsLong(args[8]);
     int has6 = PyObject_IsTrue(args[9]);
-    long mask = PyLong_AsLong(args[12]);
+    long long mask = PyLong_AsLongLong(args[12]);
     if (hand_r < 0 || elbow_a < 0 || wrist_nf < 0 || has4 < 0 || has6 < 0 || PyErr_Occurred()) goto done;
     const double *T = D(b[0]), *q_ref = D(b[1]), *c = D(b[2]), *lo = D(b[3]), *hi = D(b[4]);
     double *out = D(b[5]);
@@ -307,7 +307,7 @@ static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t n
                 q[j] = turn_with_flag_one(q[j], j4f, 4, lo[j], hi[j]);
             else if (j == 5 && has6)
                 q[j] = turn_with_flag_one(q[j], j6f, 6, lo[j], hi[j]);
-            else if (mask & (1L << j))
+            else if (mask & (1LL << j))
                 q[j] = nearest_turn_one(q[j], q_ref[j], lo[j], hi[j]);
         }
     }
@@ -340,7 +340,7 @@ static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         get_buf(args[7], &b[4], 4, 'd', 0, "hi") < 0)
         goto done;
     int hand_l = PyObject_IsTrue(args[3]), path = PyObject_IsTrue(args[4]);
-    long mask = PyLong_AsLong(args[5]);
+    long long mask = PyLong_AsLongLong(args[5]);
     if (hand_l < 0 || path < 0 || PyErr_Occurred()) goto done;
     const double *T = D(b[0]), *q_ref = D(b[1]), *c = D(b[2]), *lo = D(b[3]), *hi = D(b[4]);
     double *q = D(b[5]);
@@ -368,7 +368,7 @@ static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     } else {
         for (Py_ssize_t k = 0; k < n; k++)
             for (int j = 0; j < 4; j++)
-                if (mask & (1L << j)) q[4 * k + j] = nearest_turn_one(q[4 * k + j], q_ref[j], lo[j], hi[j]);
+                if (mask & (1LL << j)) q[4 * k + j] = nearest_turn_one(q[4 * k + j], q_ref[j], lo[j], hi[j]);
     }
     ret = Py_NewRef(Py_None);
 done:
@@ -404,7 +404,7 @@ static PyObject *k_chain_fk(PyObject *self, PyObject *const *args, Py_ssize_t na
         get_buf(args[6], &b[4], n * 3, 'd', 0, "axes") < 0 || get_buf(args[8], &b[5], n, 'q', 0, "principal") < 0 ||
         get_buf(args[9], &b[6], 9, 'd', 0, "tipR") < 0 || get_buf(args[10], &b[7], 3, 'd', 0, "tipt") < 0)
         goto done;
-    long ident = PyLong_AsLong(args[4]), prism = PyLong_AsLong(args[7]);
+    long long ident = PyLong_AsLongLong(args[4]), prism = PyLong_AsLongLong(args[7]);
     double mm = PyFloat_AsDouble(args[11]);
     if (PyErr_Occurred()) goto done;
     const double *qa = D(b[0]), *scale = D(b[1]), *Mr = D(b[2]), *Mt = D(b[3]), *axes = D(b[4]);
@@ -420,7 +420,7 @@ static PyObject *k_chain_fk(PyObject *self, PyObject *const *args, Py_ssize_t na
             p0 += R[0] * t[0] + R[1] * t[1] + R[2] * t[2];
             p1 += R[3] * t[0] + R[4] * t[1] + R[5] * t[2];
             p2 += R[6] * t[0] + R[7] * t[1] + R[8] * t[2];
-            if (!(ident & (1L << i))) {
+            if (!(ident & (1LL << i))) {
                 for (int r = 0; r < 3; r++)
                     for (int cc = 0; cc < 3; cc++)
                         W[3 * r + cc] = R[3 * r] * M[cc] + R[3 * r + 1] * M[3 + cc] + R[3 * r + 2] * M[6 + cc];
@@ -428,7 +428,7 @@ static PyObject *k_chain_fk(PyObject *self, PyObject *const *args, Py_ssize_t na
             }
             double qi = qa[k * n + i] * scale[i];
             double a0 = ax[0], a1 = ax[1], a2 = ax[2];
-            if (prism & (1L << i)) {
+            if (prism & (1LL << i)) {
                 p0 += (R[0] * a0 + R[1] * a1 + R[2] * a2) * qi;
                 p1 += (R[3] * a0 + R[4] * a1 + R[5] * a2) * qi;
                 p2 += (R[6] * a0 + R[7] * a1 + R[8] * a2) * qi;
@@ -478,7 +478,8 @@ done:
 /* ---- numeric IK (any serial chain) ------------------------------------------------------------------- */
 
 typedef struct {
-    long n, ident, prism;
+    long n;
+    long long ident, prism;
     const double *scale, *Mr, *Mt, *axes, *tipR, *tipt;
     const long long *principal;
 } Chain;
@@ -494,7 +495,7 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
         p0 += R[0] * t[0] + R[1] * t[1] + R[2] * t[2];
         p1 += R[3] * t[0] + R[4] * t[1] + R[5] * t[2];
         p2 += R[6] * t[0] + R[7] * t[1] + R[8] * t[2];
-        if (!(ch->ident & (1L << i))) {
+        if (!(ch->ident & (1LL << i))) {
             for (int r = 0; r < 3; r++)
                 for (int cc = 0; cc < 3; cc++)
                     W[3 * r + cc] = R[3 * r] * M[cc] + R[3 * r + 1] * M[3 + cc] + R[3 * r + 2] * M[6 + cc];
@@ -507,7 +508,7 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
         z[3 * i] = R[0] * a0 + R[1] * a1 + R[2] * a2;
         z[3 * i + 1] = R[3] * a0 + R[4] * a1 + R[5] * a2;
         z[3 * i + 2] = R[6] * a0 + R[7] * a1 + R[8] * a2;
-        if (ch->prism & (1L << i)) {
+        if (ch->prism & (1LL << i)) {
             p0 += z[3 * i] * qi;
             p1 += z[3 * i + 1] * qi;
             p2 += z[3 * i + 2] * qi;
@@ -545,7 +546,7 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
     long n = ch->n;
     for (long i = 0; i < n; i++) {
         double zx = z[3 * i], zy = z[3 * i + 1], zz = z[3 * i + 2], v[3], w[3];
-        if (ch->prism & (1L << i)) {
+        if (ch->prism & (1LL << i)) {
             v[0] = zx;
             v[1] = zy;
             v[2] = zz;
@@ -678,8 +679,8 @@ static PyObject *k_numeric_ik(PyObject *self, PyObject *const *args, Py_ssize_t 
         goto done;
     Chain ch;
     ch.n = n;
-    ch.ident = PyLong_AsLong(args[5]);
-    ch.prism = PyLong_AsLong(args[8]);
+    ch.ident = PyLong_AsLongLong(args[5]);
+    ch.prism = PyLong_AsLongLong(args[8]);
     double mm = PyFloat_AsDouble(args[12]), tol = PyFloat_AsDouble(args[15]), damping = PyFloat_AsDouble(args[16]);
     long iterations = PyLong_AsLong(args[17]);
     if (PyErr_Occurred()) goto done;
