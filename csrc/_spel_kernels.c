@@ -378,113 +378,49 @@ done:
 
 /* ---- forward kinematics and pose columns ------------------------------------------------------------- */
 
-/* chain_fk(q (ns, n), n, scale (n,), Mr (n,3,3), ident_mask, Mt (n,3), axes (n,3), prismatic_mask,
- * principal (n,) int64, tipR (3,3), tipt (3,), mm_per_m, out (ns,4,4)): Tool 0 poses in mm of a serial chain
- * (RobotModel.fk_batch): per joint p += R Mt, R = R Mr (skipped for an identity placement), then a prismatic
- * joint moves p along R axis, a revolute one turns R (two columns for an axis exactly +-e_k, else Rodrigues). */
-static PyObject *k_chain_fk(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 13, "chain_fk")) return NULL;
-    Buf b[9];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
-    long n = PyLong_AsLong(args[1]);
-    if (PyErr_Occurred()) return NULL;
-    if (n <= 0 || n > 62) {
-        PyErr_SetString(PyExc_ValueError, "chain_fk: 1 to 62 joints");
-        return NULL;
-    }
-    if (get_buf(args[12], &b[8], -1, 'd', 1, "out") < 0) goto done;
-    Py_ssize_t ns = b[8].view.len / 8 / 16;
-    if (b[8].view.len != ns * 16 * 8) {
-        PyErr_SetString(PyExc_ValueError, "out: expected (ns, 4, 4)");
-        goto done;
-    }
-    if (get_buf(args[0], &b[0], ns * n, 'd', 0, "q") < 0 || get_buf(args[2], &b[1], n, 'd', 0, "scale") < 0 ||
-        get_buf(args[3], &b[2], n * 9, 'd', 0, "Mr") < 0 || get_buf(args[5], &b[3], n * 3, 'd', 0, "Mt") < 0 ||
-        get_buf(args[6], &b[4], n * 3, 'd', 0, "axes") < 0 || get_buf(args[8], &b[5], n, 'q', 0, "principal") < 0 ||
-        get_buf(args[9], &b[6], 9, 'd', 0, "tipR") < 0 || get_buf(args[10], &b[7], 3, 'd', 0, "tipt") < 0)
-        goto done;
-    long long ident = PyLong_AsLongLong(args[4]), prism = PyLong_AsLongLong(args[7]);
-    double mm = PyFloat_AsDouble(args[11]);
-    if (PyErr_Occurred()) goto done;
-    const double *qa = D(b[0]), *scale = D(b[1]), *Mr = D(b[2]), *Mt = D(b[3]), *axes = D(b[4]);
-    const long long *principal = Q(b[5]);
-    const double *tipR = D(b[6]), *tipt = D(b[7]);
-    double *T = D(b[8]);
-    Py_BEGIN_ALLOW_THREADS
-    for (Py_ssize_t k = 0; k < ns; k++) {
-        double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, W[9];
-        double p0 = 0.0, p1 = 0.0, p2 = 0.0;
-        for (long i = 0; i < n; i++) {
-            const double *t = Mt + 3 * i, *M = Mr + 9 * i, *ax = axes + 3 * i;
-            p0 += R[0] * t[0] + R[1] * t[1] + R[2] * t[2];
-            p1 += R[3] * t[0] + R[4] * t[1] + R[5] * t[2];
-            p2 += R[6] * t[0] + R[7] * t[1] + R[8] * t[2];
-            if (!(ident & (1LL << i))) {
-                for (int r = 0; r < 3; r++)
-                    for (int cc = 0; cc < 3; cc++)
-                        W[3 * r + cc] = R[3 * r] * M[cc] + R[3 * r + 1] * M[3 + cc] + R[3 * r + 2] * M[6 + cc];
-                memcpy(R, W, sizeof R);
-            }
-            double qi = qa[k * n + i] * scale[i];
-            double a0 = ax[0], a1 = ax[1], a2 = ax[2];
-            if (prism & (1LL << i)) {
-                p0 += (R[0] * a0 + R[1] * a1 + R[2] * a2) * qi;
-                p1 += (R[3] * a0 + R[4] * a1 + R[5] * a2) * qi;
-                p2 += (R[6] * a0 + R[7] * a1 + R[8] * a2) * qi;
-                continue;
-            }
-            double c = cos(qi), sn = sin(qi);
-            long long pk = principal[i];
-            if (pk >= 0 && pk < 3) { /* about +-e_k: columns a, b of R turn */
-                sn = sn * (a0 + a1 + a2);
-                int ia = (int)((pk + 1) % 3), ib = (int)((pk + 2) % 3);
-                for (int r = 0; r < 3; r++) {
-                    double ca = R[3 * r + ia], cb = R[3 * r + ib];
-                    R[3 * r + ia] = c * ca + sn * cb;
-                    R[3 * r + ib] = c * cb - sn * ca;
-                }
-            } else { /* R (c I + sn [a]x + (1 - c) a a^T) */
-                double v = 1.0 - c;
-                double G[9] = {c + v * a0 * a0, v * a0 * a1 - sn * a2, v * a0 * a2 + sn * a1,
-                               v * a1 * a0 + sn * a2, c + v * a1 * a1, v * a1 * a2 - sn * a0,
-                               v * a2 * a0 - sn * a1, v * a2 * a1 + sn * a0, c + v * a2 * a2};
-                for (int r = 0; r < 3; r++)
-                    for (int cc = 0; cc < 3; cc++)
-                        W[3 * r + cc] = R[3 * r] * G[cc] + R[3 * r + 1] * G[3 + cc] + R[3 * r + 2] * G[6 + cc];
-                memcpy(R, W, sizeof R);
-            }
-        }
-        p0 += R[0] * tipt[0] + R[1] * tipt[1] + R[2] * tipt[2];
-        p1 += R[3] * tipt[0] + R[4] * tipt[1] + R[5] * tipt[2];
-        p2 += R[6] * tipt[0] + R[7] * tipt[1] + R[8] * tipt[2];
-        double *o = T + 16 * k;
-        for (int r = 0; r < 3; r++)
-            for (int cc = 0; cc < 3; cc++)
-                o[4 * r + cc] = R[3 * r] * tipR[cc] + R[3 * r + 1] * tipR[3 + cc] + R[3 * r + 2] * tipR[6 + cc];
-        o[3] = p0 * mm;
-        o[7] = p1 * mm;
-        o[11] = p2 * mm;
-        o[12] = o[13] = o[14] = 0.0;
-        o[15] = 1.0;
-    }
-    Py_END_ALLOW_THREADS
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 9);
-    return ret;
-}
-
-/* ---- numeric IK (any serial chain) ------------------------------------------------------------------- */
-
+/* A serial chain in SI units (RobotModel._fk_kernel_args): per joint the placement rotation Mr (3x3) and
+ * translation Mt (m) in its parent, identity-placement bits, the unit axis, prismatic bits, the principal axis
+ * index k of an axis exactly +-e_k (or -1), the SPEL -> SI scale; then the tip frame; mm per m. */
 typedef struct {
     long n;
     long long ident, prism;
     const double *scale, *Mr, *Mt, *axes, *tipR, *tipt;
     const long long *principal;
+    double mm;
 } Chain;
 
-/* Tip pose (R row-major 3x3, p in m) of the chain at joints q (SI units) and, when J is given, the frame
+/* The chain from 11 arguments (n, scale, Mr, ident_mask, Mt, axes, prismatic_mask, principal, tipR, tipt,
+ * mm_per_m), holding 7 buffers in b. */
+static int parse_chain(PyObject *const *a, Buf *b, Chain *ch) {
+    long n = PyLong_AsLong(a[0]);
+    if (PyErr_Occurred()) return -1;
+    if (n <= 0 || n > 62) {
+        PyErr_SetString(PyExc_ValueError, "a chain of 1 to 62 joints");
+        return -1;
+    }
+    if (get_buf(a[1], &b[0], n, 'd', 0, "scale") < 0 || get_buf(a[2], &b[1], n * 9, 'd', 0, "Mr") < 0 ||
+        get_buf(a[4], &b[2], n * 3, 'd', 0, "Mt") < 0 || get_buf(a[5], &b[3], n * 3, 'd', 0, "axes") < 0 ||
+        get_buf(a[7], &b[4], n, 'q', 0, "principal") < 0 || get_buf(a[8], &b[5], 9, 'd', 0, "tipR") < 0 ||
+        get_buf(a[9], &b[6], 3, 'd', 0, "tipt") < 0)
+        return -1;
+    ch->n = n;
+    ch->ident = PyLong_AsLongLong(a[3]);
+    ch->prism = PyLong_AsLongLong(a[6]);
+    ch->mm = PyFloat_AsDouble(a[10]);
+    if (PyErr_Occurred()) return -1;
+    ch->scale = D(b[0]);
+    ch->Mr = D(b[1]);
+    ch->Mt = D(b[2]);
+    ch->axes = D(b[3]);
+    ch->principal = Q(b[4]);
+    ch->tipR = D(b[5]);
+    ch->tipt = D(b[6]);
+    return 0;
+}
+
+/* Tip pose (R row-major 3x3, p in m) of the chain at joints q (SI units), as RobotModel.fk_batch: per joint
+ * p += R Mt, R = R Mr (skipped for an identity placement), then a prismatic joint moves p along R axis, a
+ * revolute one turns R (two columns for an axis exactly +-e_k, else Rodrigues); then the tip. With J, also the
  * Jacobian (6 x n, row-major, rows v then w) in the tip's LOCAL frame, as Pinocchio's getFrameJacobian(LOCAL):
  * a revolute joint's column is [z x (p_tip - o); z], a prismatic one's [z; 0], both turned into the tip frame. */
 static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt, double *J) {
@@ -502,16 +438,20 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
             memcpy(R, W, sizeof R);
         }
         double a0 = ax[0], a1 = ax[1], a2 = ax[2], qi = q[i];
-        o[3 * i] = p0;
-        o[3 * i + 1] = p1;
-        o[3 * i + 2] = p2;
-        z[3 * i] = R[0] * a0 + R[1] * a1 + R[2] * a2;
-        z[3 * i + 1] = R[3] * a0 + R[4] * a1 + R[5] * a2;
-        z[3 * i + 2] = R[6] * a0 + R[7] * a1 + R[8] * a2;
-        if (ch->prism & (1LL << i)) {
-            p0 += z[3 * i] * qi;
-            p1 += z[3 * i + 1] * qi;
-            p2 += z[3 * i + 2] * qi;
+        int prismatic = (ch->prism & (1LL << i)) != 0;
+        double *zi = z + 3 * i; /* the joint's axis in the base frame and its origin (the Jacobian's) */
+        if (J || prismatic) {
+            zi[0] = R[0] * a0 + R[1] * a1 + R[2] * a2;
+            zi[1] = R[3] * a0 + R[4] * a1 + R[5] * a2;
+            zi[2] = R[6] * a0 + R[7] * a1 + R[8] * a2;
+            o[3 * i] = p0;
+            o[3 * i + 1] = p1;
+            o[3 * i + 2] = p2;
+        }
+        if (prismatic) {
+            p0 += zi[0] * qi;
+            p1 += zi[1] * qi;
+            p2 += zi[2] * qi;
             continue;
         }
         double c = cos(qi), sn = sin(qi);
@@ -566,6 +506,45 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
         }
     }
 }
+
+/* chain_fk(q (ns, n), n, scale, Mr, ident_mask, Mt, axes, prismatic_mask, principal, tipR, tipt, mm_per_m,
+ * out (ns,4,4)): Tool 0 poses in mm for joints in SPEL units (chain_pose). */
+static PyObject *k_chain_fk(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    if (!nargs_ok(nargs, 13, "chain_fk")) return NULL;
+    Buf b[9];
+    memset(b, 0, sizeof b);
+    PyObject *ret = NULL;
+    Chain ch;
+    if (parse_chain(args + 1, b, &ch) < 0 || get_buf(args[12], &b[8], -1, 'd', 1, "out") < 0) goto done;
+    long n = ch.n;
+    Py_ssize_t ns = b[8].view.len / 8 / 16;
+    if (b[8].view.len != ns * 16 * 8) {
+        PyErr_SetString(PyExc_ValueError, "out: expected (ns, 4, 4)");
+        goto done;
+    }
+    if (get_buf(args[0], &b[7], ns * n, 'd', 0, "q") < 0) goto done;
+    const double *qa = D(b[7]);
+    double *T = D(b[8]);
+    Py_BEGIN_ALLOW_THREADS
+    for (Py_ssize_t k = 0; k < ns; k++) {
+        double qsi[64], R[9], p[3], *o = T + 16 * k;
+        for (long i = 0; i < n; i++) qsi[i] = qa[k * n + i] * ch.scale[i];
+        chain_pose(&ch, qsi, R, p, NULL);
+        for (int r = 0; r < 3; r++) {
+            for (int cc = 0; cc < 3; cc++) o[4 * r + cc] = R[3 * r + cc];
+            o[4 * r + 3] = p[r] * ch.mm;
+        }
+        o[12] = o[13] = o[14] = 0.0;
+        o[15] = 1.0;
+    }
+    Py_END_ALLOW_THREADS
+    ret = Py_NewRef(Py_None);
+done:
+    release(b, 9);
+    return ret;
+}
+
+/* ---- numeric IK (any serial chain) ------------------------------------------------------------------- */
 
 /* log of a rotation (row-major 3x3) as a rotation vector, angle in [0, pi] (Pinocchio's log3 branches). */
 static void log3(const double *R, double *w, double *theta) {
@@ -658,39 +637,20 @@ static PyObject *k_numeric_ik(PyObject *self, PyObject *const *args, Py_ssize_t 
     Buf b[12];
     memset(b, 0, sizeof b);
     PyObject *ret = NULL;
-    long n = PyLong_AsLong(args[2]);
-    if (PyErr_Occurred()) return NULL;
-    if (n <= 0 || n > 62) {
-        PyErr_SetString(PyExc_ValueError, "numeric_ik: 1 to 62 joints");
-        return NULL;
-    }
-    if (get_buf(args[18], &b[11], -1, 'd', 1, "out") < 0) goto done;
+    Chain ch;
+    if (parse_chain(args + 2, b + 2, &ch) < 0 || get_buf(args[18], &b[11], -1, 'd', 1, "out") < 0) goto done;
+    long n = ch.n;
     Py_ssize_t ns = b[11].view.len / 8 / n;
     if (b[11].view.len != ns * n * 8) {
         PyErr_SetString(PyExc_ValueError, "out: expected (N, n)");
         goto done;
     }
     if (get_buf(args[0], &b[0], ns * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], n, 'd', 0, "q_ref") < 0 ||
-        get_buf(args[3], &b[2], n, 'd', 0, "scale") < 0 || get_buf(args[4], &b[3], n * 9, 'd', 0, "Mr") < 0 ||
-        get_buf(args[6], &b[4], n * 3, 'd', 0, "Mt") < 0 || get_buf(args[7], &b[5], n * 3, 'd', 0, "axes") < 0 ||
-        get_buf(args[9], &b[6], n, 'q', 0, "principal") < 0 || get_buf(args[10], &b[7], 9, 'd', 0, "tipR") < 0 ||
-        get_buf(args[11], &b[8], 3, 'd', 0, "tipt") < 0 || get_buf(args[13], &b[9], n, 'd', 0, "lo") < 0 ||
-        get_buf(args[14], &b[10], n, 'd', 0, "hi") < 0)
+        get_buf(args[13], &b[9], n, 'd', 0, "lo") < 0 || get_buf(args[14], &b[10], n, 'd', 0, "hi") < 0)
         goto done;
-    Chain ch;
-    ch.n = n;
-    ch.ident = PyLong_AsLongLong(args[5]);
-    ch.prism = PyLong_AsLongLong(args[8]);
-    double mm = PyFloat_AsDouble(args[12]), tol = PyFloat_AsDouble(args[15]), damping = PyFloat_AsDouble(args[16]);
+    double tol = PyFloat_AsDouble(args[15]), damping = PyFloat_AsDouble(args[16]), mm = ch.mm;
     long iterations = PyLong_AsLong(args[17]);
     if (PyErr_Occurred()) goto done;
-    ch.scale = D(b[2]);
-    ch.Mr = D(b[3]);
-    ch.Mt = D(b[4]);
-    ch.axes = D(b[5]);
-    ch.principal = Q(b[6]);
-    ch.tipR = D(b[7]);
-    ch.tipt = D(b[8]);
     const double *T = D(b[0]), *q_ref = D(b[1]), *lo_u = D(b[9]), *hi_u = D(b[10]);
     double *out = D(b[11]);
     double q[64], lo[64], hi[64], J[6 * 64];

@@ -21,8 +21,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..errors import SpelError
+from ..memo import remember
 from .frames import inv_pose, rot_from_axis_angle
-from .kernels import _mask, numeric_ik, scara, spherical_wrist_constants, spherical_wrist_path, spherical_wrist_target
+from .kernels import (bitmask, numeric_ik, scara, spherical_wrist_constants, spherical_wrist_path,
+                      spherical_wrist_target)
 
 #: Below this distance (mm) from J1's axis the wrist centre is at the shoulder singularity.
 SHOULDER_EPS = 1e-6
@@ -165,20 +167,13 @@ class Solver:
         """Bit j set for each revolute joint (turned, and made continuous along a path, by the kernels)."""
         m = self.__dict__.get("_um")
         if m is None:
-            m = self.__dict__["_um"] = _mask(~np.asarray(self.robot.prismatic, dtype=bool))
+            m = self.__dict__["_um"] = bitmask(~np.asarray(self.robot.prismatic, dtype=bool))
         return m
 
     def config_of_cached(self, q) -> Config:
         """``config_of(q)``, remembered for the last few joint vectors (every motion asks it of its start)."""
         q = np.asarray(q, dtype=np.float64)
-        key = q.tobytes()
-        cache = self.__dict__.setdefault("_cfg_cache", {})
-        cfg = cache.get(key)
-        if cfg is None:
-            if len(cache) >= 64:
-                cache.clear()
-            cfg = cache[key] = self.config_of(q)
-        return cfg
+        return remember(self.__dict__.setdefault("_cfg_cache", {}), q.tobytes(), lambda: self.config_of(q))
 
 
 class SphericalWristSolver(Solver):

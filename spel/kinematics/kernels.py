@@ -20,7 +20,7 @@ SW_LAYOUT = ("v0", "v1", "v2", "o0", "o1", "a0", "a1", "b0", "b1", "base", "K", 
             tuple(f"C{i}{j}" for i in range(3) for j in range(3)) + ("shoulder_eps", "wrist_eps")
 
 
-def _mask(flags) -> int:
+def bitmask(flags) -> int:
     """Bit j set where flags[j] is true."""
     return sum(1 << j for j, f in enumerate(np.asarray(flags, dtype=bool).tolist()) if f)
 
@@ -45,6 +45,8 @@ def spherical_wrist_target(T, q_ref, consts, hand_r: bool, elbow_a: bool, wrist_
     asks when ``j4f`` / ``j6f`` is not None. None when the kernels are off."""
     k = native.kernels()
     if k is None:
+        return None
+    if len(T) > 1:
         return None
     T = np.ascontiguousarray(T, dtype=np.float64)
     out = np.empty((len(T), 6))

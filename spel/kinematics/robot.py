@@ -23,7 +23,8 @@ from ..errors import SpelError
 from . import units
 from .frames import rot_from_axis_angle
 from .. import native
-from .kernels import _mask, chain_fk
+from ..memo import remember
+from .kernels import bitmask, chain_fk
 
 ROBOT_IDS = ("cx4", "gx8", "ur5")
 
@@ -75,13 +76,7 @@ class RobotModel:
         q = np.asarray(q, dtype=np.float64)
         if q.ndim == 1:  # one joint vector: remembered for the last few (each motion asks its start again)
             key = (q.tobytes(), native.kernels() is None)  # (the two ways agree to ~1e-12, not to the bit)
-            cache = self.__dict__.setdefault("_fk_cache", {})
-            T = cache.get(key)
-            if T is None:
-                if len(cache) >= 64:
-                    cache.clear()
-                T = cache[key] = self._fk(q)
-            return T.copy()
+            return remember(self.__dict__.setdefault("_fk_cache", {}), key, lambda: self._fk(q)).copy()
         return self._fk(q)
 
     def _fk(self, q):
@@ -101,9 +96,9 @@ class RobotModel:
         c64 = np.ascontiguousarray
         return (self.n, c64(units.joint_scale(self.prismatic), dtype=np.float64),
                 c64([M[:3, :3] for M in c.placements], dtype=np.float64),
-                _mask([ident for _, _, ident in self._placements]),
+                bitmask([ident for _, _, ident in self._placements]),
                 c64([M[:3, 3] for M in c.placements], dtype=np.float64), c64(c.axes, dtype=np.float64),
-                _mask(self.prismatic), np.array([-1 if p is None else p[0] for p in self._principal], dtype=np.int64),
+                bitmask(self.prismatic), np.array([-1 if p is None else p[0] for p in self._principal], dtype=np.int64),
                 c64(c.tip[:3, :3], dtype=np.float64), c64(c.tip[:3, 3], dtype=np.float64), units.MM_PER_M)
 
     def fk_batch(self, q) -> np.ndarray:

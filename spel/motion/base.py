@@ -14,6 +14,7 @@ import numpy as np
 from ..errors import MotionError
 from ..kinematics.frames import inv_pose
 from ..kinematics.ik import Config
+from ..memo import remember
 from .kernels import joint_path_clear, trapezoid_samples
 
 #: A joint moving more than this (deg or mm) between two samples is a branch flip at a singularity.
@@ -102,13 +103,11 @@ class MotionRequest:
     def inv_tool(self) -> np.ndarray:
         """Tool^-1 (TCP -> flange), C-contiguous; remembered for the last few Tool poses (every motion of a
         program asks it of the same Tool)."""
-        key = np.asarray(self.tool, dtype=np.float64).tobytes()
-        inv_tool = _INV_TOOLS.get(key)
-        if inv_tool is None:
-            if len(_INV_TOOLS) >= 64:
-                _INV_TOOLS.clear()
-            inv_tool = _INV_TOOLS[key] = np.ascontiguousarray(inv_pose(self.tool))
-            inv_tool.flags.writeable = False
+        return remember(_INV_TOOLS, np.asarray(self.tool, dtype=np.float64).tobytes(), self._compute_inv_tool)
+
+    def _compute_inv_tool(self) -> np.ndarray:
+        inv_tool = np.ascontiguousarray(inv_pose(self.tool))
+        inv_tool.flags.writeable = False  # shared between requests
         return inv_tool
 
     def flange_from_tcp(self, T):
