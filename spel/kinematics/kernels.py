@@ -46,8 +46,6 @@ def spherical_wrist_target(T, q_ref, consts, hand_r: bool, elbow_a: bool, wrist_
     k = native.kernels()
     if k is None:
         return None
-    if len(T) > 1:
-        return None
     T = np.ascontiguousarray(T, dtype=np.float64)
     out = np.empty((len(T), 6))
     k.sw_target(T, np.ascontiguousarray(q_ref, dtype=np.float64), consts, hand_r, elbow_a, wrist_nf, j4f or 0,
