@@ -54,6 +54,17 @@ static int get_buf(PyObject *obj, Buf *b, Py_ssize_t count, char fmt, int writab
     return 0;
 }
 
+/* A writable float64 buffer of whole rows of `width` values; their number in *rows. */
+static int get_rows(PyObject *obj, Buf *b, Py_ssize_t width, const char *name, Py_ssize_t *rows) {
+    if (get_buf(obj, b, -1, 'd', 1, name) < 0) return -1;
+    *rows = b->view.len / 8 / width;
+    if (b->view.len != *rows * width * 8) {
+        PyErr_Format(PyExc_ValueError, "%s: expected rows of %zd values", name, width);
+        return -1;
+    }
+    return 0;
+}
+
 static int nargs_ok(Py_ssize_t nargs, Py_ssize_t want, const char *fn) {
     if (nargs != want) {
         PyErr_Format(PyExc_TypeError, "%s() takes %zd arguments (%zd given)", fn, want, nargs);
@@ -61,6 +72,19 @@ static int nargs_ok(Py_ssize_t nargs, Py_ssize_t want, const char *fn) {
     }
     return 1;
 }
+
+/* The start of a kernel: its argument count checked, `nbuf` buffers to release at its end, the result. */
+#define KERNEL_ENTRY(fname, want, nbuf)                   \
+    if (!nargs_ok(nargs, want, fname)) return NULL;       \
+    Buf b[nbuf];                                          \
+    memset(b, 0, sizeof b);                               \
+    PyObject *ret = NULL
+/* The end of a kernel that writes its outputs in place: None, or NULL after an error (goto done). */
+#define KERNEL_EXIT_NONE(nbuf)                            \
+    ret = Py_NewRef(Py_None);                             \
+    done:                                                 \
+    release(b, nbuf);                                     \
+    return ret
 
 #define D(b) ((double *)(b).view.buf)
 #define Q(b) ((long long *)(b).view.buf)
@@ -206,16 +230,9 @@ static void unwrap_columns(double *q, Py_ssize_t n, int m, const double *q_ref, 
  * joints on one branch, made continuous along the path from q_ref on the columns in unwrap_mask (bit j), as
  * unwrap_path (np.unwrap with period 360 on the columns that wrap; NaN and all after it stay NaN). */
 static PyObject *k_sw_path(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 8, "sw_path")) return NULL;
-    Buf b[4];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
-    if (get_buf(args[7], &b[3], -1, 'd', 1, "out") < 0) goto done;
-    Py_ssize_t n = b[3].view.len / 8 / 6;
-    if (b[3].view.len != n * 6 * 8) {
-        PyErr_SetString(PyExc_ValueError, "out: expected (n, 6)");
-        goto done;
-    }
+    KERNEL_ENTRY("sw_path", 8, 4);
+    Py_ssize_t n;
+    if (get_rows(args[7], &b[3], 6, "out", &n) < 0) goto done;
     if (get_buf(args[0], &b[0], n * 16, 'd', 0, "F") < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
         get_buf(args[2], &b[2], SW_NCONST, 'd', 0, "c") < 0)
         goto done;
@@ -229,10 +246,7 @@ static PyObject *k_sw_path(PyObject *self, PyObject *const *args, Py_ssize_t nar
     for (Py_ssize_t k = 0; k < n; k++) sw_sample(F + 16 * k, c, hand_r, elbow_a, wrist_nf, q1_ref, q4_ref, q + 6 * k);
     unwrap_columns(q, n, 6, q_ref, mask);
     Py_END_ALLOW_THREADS
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 4);
-    return ret;
+    KERNEL_EXIT_NONE(4);
 }
 
 /* ik.nearest_turn for one value: angle + k 360 nearest to ref inside [lo, hi] (else the turn nearest ref). */
@@ -274,16 +288,9 @@ static double turn_with_flag_one(double angle, long flag, int which, double lo, 
  * q_ref inside its range, J4/J6 on the turn their flag asks when given (SphericalWristSolver._solve_one, and
  * _solve_block off a path). */
 static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 14, "sw_target")) return NULL;
-    Buf b[6];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
-    if (get_buf(args[13], &b[5], -1, 'd', 1, "out") < 0) goto done;
-    Py_ssize_t n = b[5].view.len / 8 / 6;
-    if (b[5].view.len != n * 6 * 8) {
-        PyErr_SetString(PyExc_ValueError, "out: expected (n, 6)");
-        goto done;
-    }
+    KERNEL_ENTRY("sw_target", 14, 6);
+    Py_ssize_t n;
+    if (get_rows(args[13], &b[5], 6, "out", &n) < 0) goto done;
     if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
         get_buf(args[2], &b[2], SW_NCONST, 'd', 0, "c") < 0 || get_buf(args[10], &b[3], 6, 'd', 0, "lo") < 0 ||
         get_buf(args[11], &b[4], 6, 'd', 0, "hi") < 0)
@@ -312,10 +319,7 @@ static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t n
         }
     }
     Py_END_ALLOW_THREADS
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 6);
-    return ret;
+    KERNEL_EXIT_NONE(6);
 }
 
 /* ---- SCARA IK ----------------------------------------------------------------------------------------- */
@@ -325,16 +329,9 @@ done:
  * quill, J3 from Z, J4 from U; NaN where out of reach or tilted; on a path the revolute joints made continuous
  * from q_ref, else each on the turn nearest q_ref inside [lo, hi]. */
 static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 9, "scara")) return NULL;
-    Buf b[6];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
-    if (get_buf(args[8], &b[5], -1, 'd', 1, "out") < 0) goto done;
-    Py_ssize_t n = b[5].view.len / 8 / 4;
-    if (b[5].view.len != n * 4 * 8) {
-        PyErr_SetString(PyExc_ValueError, "out: expected (n, 4)");
-        goto done;
-    }
+    KERNEL_ENTRY("scara", 9, 6);
+    Py_ssize_t n;
+    if (get_rows(args[8], &b[5], 4, "out", &n) < 0) goto done;
     if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 4, 'd', 0, "q_ref") < 0 ||
         get_buf(args[2], &b[2], 10, 'd', 0, "c") < 0 || get_buf(args[6], &b[3], 4, 'd', 0, "lo") < 0 ||
         get_buf(args[7], &b[4], 4, 'd', 0, "hi") < 0)
@@ -370,10 +367,7 @@ static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs
             for (int j = 0; j < 4; j++)
                 if (mask & (1LL << j)) q[4 * k + j] = nearest_turn_one(q[4 * k + j], q_ref[j], lo[j], hi[j]);
     }
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 6);
-    return ret;
+    KERNEL_EXIT_NONE(6);
 }
 
 /* ---- forward kinematics and pose columns ------------------------------------------------------------- */
@@ -510,18 +504,13 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
 /* chain_fk(q (ns, n), n, scale, Mr, ident_mask, Mt, axes, prismatic_mask, principal, tipR, tipt, mm_per_m,
  * out (ns,4,4)): Tool 0 poses in mm for joints in SPEL units (chain_pose). */
 static PyObject *k_chain_fk(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 13, "chain_fk")) return NULL;
-    Buf b[9];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
+    KERNEL_ENTRY("chain_fk", 13, 9);
     Chain ch;
-    if (parse_chain(args + 1, b, &ch) < 0 || get_buf(args[12], &b[8], -1, 'd', 1, "out") < 0) goto done;
-    long n = ch.n;
-    Py_ssize_t ns = b[8].view.len / 8 / 16;
-    if (b[8].view.len != ns * 16 * 8) {
-        PyErr_SetString(PyExc_ValueError, "out: expected (ns, 4, 4)");
+    Py_ssize_t ns;
+    if (parse_chain(args + 1, b, &ch) < 0 ||
+        get_rows(args[12], &b[8], 16, "out", &ns) < 0)
         goto done;
-    }
+    long n = ch.n;
     if (get_buf(args[0], &b[7], ns * n, 'd', 0, "q") < 0) goto done;
     const double *qa = D(b[7]);
     double *T = D(b[8]);
@@ -538,10 +527,7 @@ static PyObject *k_chain_fk(PyObject *self, PyObject *const *args, Py_ssize_t na
         o[15] = 1.0;
     }
     Py_END_ALLOW_THREADS
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 9);
-    return ret;
+    KERNEL_EXIT_NONE(9);
 }
 
 /* ---- numeric IK (any serial chain) ------------------------------------------------------------------- */
@@ -633,18 +619,13 @@ static int spd_solve6(const double *A, const double *b, double *x) {
  * before it (the first from q_ref), solved when |log6(oMf^-1 target)| < tol (m, rad); a sample that does not
  * converge in `iterations` steps and every sample after it stay NaN. Joints clipped to [lo, hi] each step. */
 static PyObject *k_numeric_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 19, "numeric_ik")) return NULL;
-    Buf b[12];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
+    KERNEL_ENTRY("numeric_ik", 19, 12);
     Chain ch;
-    if (parse_chain(args + 2, b + 2, &ch) < 0 || get_buf(args[18], &b[11], -1, 'd', 1, "out") < 0) goto done;
-    long n = ch.n;
-    Py_ssize_t ns = b[11].view.len / 8 / n;
-    if (b[11].view.len != ns * n * 8) {
-        PyErr_SetString(PyExc_ValueError, "out: expected (N, n)");
+    Py_ssize_t ns;
+    if (parse_chain(args + 2, b + 2, &ch) < 0 ||
+        get_rows(args[18], &b[11], ch.n, "out", &ns) < 0)
         goto done;
-    }
+    long n = ch.n;
     if (get_buf(args[0], &b[0], ns * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], n, 'd', 0, "q_ref") < 0 ||
         get_buf(args[13], &b[9], n, 'd', 0, "lo") < 0 || get_buf(args[14], &b[10], n, 'd', 0, "hi") < 0)
         goto done;
@@ -701,25 +682,15 @@ static PyObject *k_numeric_ik(PyObject *self, PyObject *const *args, Py_ssize_t 
         for (long i = 0; i < n; i++) out[k * n + i] = q[i] / ch.scale[i];
     }
     Py_END_ALLOW_THREADS
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 12);
-    return ret;
+    KERNEL_EXIT_NONE(12);
 }
 
 /* xyzuvw(T (n,4,4), gimbal_eps, out (n,6)): X, Y, Z (mm), U, V, W (deg) as frames.xyzuvw_from_pose: V in
  * [-90, 90]; at gimbal lock (|cos V| < gimbal_eps) U = 0 and W carries the rotation; -0.0 becomes 0.0. */
 static PyObject *k_xyzuvw(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 3, "xyzuvw")) return NULL;
-    Buf b[2];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
-    if (get_buf(args[2], &b[1], -1, 'd', 1, "out") < 0) goto done;
-    Py_ssize_t n = b[1].view.len / 8 / 6;
-    if (b[1].view.len != n * 6 * 8) {
-        PyErr_SetString(PyExc_ValueError, "out: expected (n, 6)");
-        goto done;
-    }
+    KERNEL_ENTRY("xyzuvw", 3, 2);
+    Py_ssize_t n;
+    if (get_rows(args[2], &b[1], 6, "out", &n) < 0) goto done;
     if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0) goto done;
     double eps = PyFloat_AsDouble(args[1]);
     if (PyErr_Occurred()) goto done;
@@ -743,10 +714,7 @@ static PyObject *k_xyzuvw(PyObject *self, PyObject *const *args, Py_ssize_t narg
         o[4] = v * RAD2DEG + 0.0;
         o[5] = w * RAD2DEG + 0.0;
     }
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 2);
-    return ret;
+    KERNEL_EXIT_NONE(2);
 }
 
 /* ---- motion ------------------------------------------------------------------------------------------ */
@@ -785,18 +753,12 @@ static PyObject *k_trapezoid(PyObject *self, PyObject *const *args, Py_ssize_t n
         }
         x[k] = s < distance ? s : distance;
     }
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 2);
-    return ret;
+    KERNEL_EXIT_NONE(2);
 }
 
 /* ptp(s (n,), q0 (m,), q1 (m,), out (n,m)): q0 + s (q1 - q0), the last sample exactly q1 and s[-1] = 1. */
 static PyObject *k_ptp(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 4, "ptp")) return NULL;
-    Buf b[4];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
+    KERNEL_ENTRY("ptp", 4, 4);
     if (get_buf(args[0], &b[0], -1, 'd', 1, "s") < 0 || get_buf(args[1], &b[1], -1, 'd', 0, "q0") < 0) goto done;
     Py_ssize_t n = b[0].view.len / 8, m = b[1].view.len / 8;
     if (get_buf(args[2], &b[2], m, 'd', 0, "q1") < 0 || get_buf(args[3], &b[3], n * m, 'd', 1, "out") < 0) goto done;
@@ -807,10 +769,7 @@ static PyObject *k_ptp(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
         for (Py_ssize_t j = 0; j < m; j++) q[k * m + j] = q0[j] + s[k] * (q1[j] - q0[j]);
     if (n)
         for (Py_ssize_t j = 0; j < m; j++) q[(n - 1) * m + j] = q1[j];
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 4);
-    return ret;
+    KERNEL_EXIT_NONE(4);
 }
 
 /* out = A @ B for 4x4 row-major matrices */
@@ -825,10 +784,7 @@ static void mul4(const double *A, const double *B, double *out) {
  * R0 + sin(th) R0K + (1 - cos th) R0K2, th = s angle; with an ECP the TCP is ECP [R^T, -R^T p] (K_H_T^-1, the
  * closed-form inverse); the last TCP is `end` when has_end; flange = Base (TCP Tool^-1). */
 static PyObject *k_cp_poses(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 15, "cp_poses")) return NULL;
-    Buf b[11];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
+    KERNEL_ENTRY("cp_poses", 15, 11);
     if (get_buf(args[1], &b[1], -1, 'd', 0, "s") < 0) goto done;
     Py_ssize_t n = b[1].view.len / 8;
     if (get_buf(args[0], &b[0], n * 3, 'd', 0, "P") < 0 || get_buf(args[3], &b[2], 9, 'd', 0, "R0") < 0 ||
@@ -875,19 +831,13 @@ static PyObject *k_cp_poses(PyObject *self, PyObject *const *args, Py_ssize_t na
         }
     }
     Py_END_ALLOW_THREADS
-    ret = Py_NewRef(Py_None);
-done:
-    release(b, 11);
-    return ret;
+    KERNEL_EXIT_NONE(11);
 }
 
 /* path_clear(q (n,m), q_start (m,), lo (m,), hi (m,), limit (m,), cp) -> bool: every sample inside [lo, hi]
  * (NaN is not) and, on a CP path, no joint moving more than limit from the sample before it. */
 static PyObject *k_path_clear(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 6, "path_clear")) return NULL;
-    Buf b[5];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
+    KERNEL_ENTRY("path_clear", 6, 5);
     if (get_buf(args[1], &b[1], -1, 'd', 0, "q_start") < 0) goto done;
     Py_ssize_t m = b[1].view.len / 8;
     if (get_buf(args[0], &b[0], -1, 'd', 0, "q") < 0 || get_buf(args[2], &b[2], m, 'd', 0, "lo") < 0 ||
