@@ -5,6 +5,7 @@ found the install goes on without it and spel runs its numpy code paths (spel/na
 is compiled in, so a build older than the source in a working tree is recognised and not used.
 """
 import hashlib
+import sys
 from pathlib import Path
 
 from setuptools import Extension, setup
@@ -15,4 +16,5 @@ setup(ext_modules=[Extension(
     "_spel_kernels", [str(SOURCE)], optional=True,
     define_macros=[("SPEL_KERNELS_HASH", '"%s"' % hashlib.sha256(SOURCE.read_bytes()).hexdigest()[:16])],
     # the same bits on every run: no fast-math, no fused multiply-add contraction
-    extra_compile_args=["-O2", "-fno-fast-math", "-ffp-contract=off"])])
+    extra_compile_args=["/O2", "/fp:precise"] if sys.platform == "win32" else
+    ["-O2", "-fno-fast-math", "-ffp-contract=off"])])
