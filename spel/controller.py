@@ -35,6 +35,7 @@ DEFAULT_ARCHES = {n: (30.0 + 10.0 * n, 30.0 + 10.0 * n) for n in range(7)}
 #: Commands whose target is relative: to the local given by the point (B*) or to the current Tool (T*).
 RELATIVE_LOCAL = {"bgo", "bmove"}
 RELATIVE_TOOL = {"tgo", "tmove"}
+RELATIVE = RELATIVE_LOCAL | RELATIVE_TOOL
 _IDENTITY = np.eye(4)
 
 
@@ -214,6 +215,14 @@ class Controller:
         return self.q.copy()
 
     def speeds(self) -> Speeds:
+        """The motion parameters in force (Power Low caps applied); the same object while nothing changed."""
+        key = (self.power_high, *self.params.__dict__.values())
+        if key == self.__dict__.get("_speeds_key"):
+            return self._speeds
+        self._speeds_key, self._speeds = key, self._make_speeds()
+        return self._speeds
+
+    def _make_speeds(self) -> Speeds:
         p = self.params
         sp = Speeds(p.speed, p.accel, p.decel, p.speeds, p.accels, p.decels, p.speedr, p.accelr, p.decelr,
                     p.speed_depart, p.speed_approach, p.accel_depart, p.decel_depart, p.accel_approach,
@@ -479,7 +488,7 @@ class Controller:
         self.advance(now_tick, line)
         blend = len(self._fq) > 0
         q_from = self._fq[-1].copy() if blend else self.q.copy()
-        if command in RELATIVE_LOCAL | RELATIVE_TOOL:
+        if command in RELATIVE:
             tgts = [self._relative_target(command, p, q_from) for p in targets]
         elif ljm is not None and ljm != 0:
             tgts = [Target(joints=self.ljm_joints(p, q_from, ljm)) for p in targets]
@@ -489,7 +498,7 @@ class Controller:
         req = MotionRequest(command, self.robot, q_from, tgts, self.tool_pose, self.speeds(), self.dt,
                             ecp=ecp_pose, rot=rot, cp=cp, base=None if self._base_is_identity() else self.base,
                             limz=self.limz if limz is None else float(limz), arch=arch_d,
-                            keep_config=command in RELATIVE_LOCAL | RELATIVE_TOOL, **extra)
+                            keep_config=command in RELATIVE, **extra)
         traj = planner(req)
         index = len(self.motions) + 1
         self._ecp_of_motion[index] = ecp_pose
