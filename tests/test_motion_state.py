@@ -51,6 +51,24 @@ def test_cvmove_runs_through_the_points_of_an_open_curve():
     assert v.max() == pytest.approx(100.0, rel=1e-3)
 
 
+def test_curve_takes_a_range_of_points_with_literal_or_variable_bounds():
+    """``P(1:4)`` (literal bounds) and ``P(a:b)`` list the points 1..4 as P1, P2, P3, P4 would: the same trace."""
+    pts = (" P1 = XY(300, 0, -20, 0)\n P2 = XY(330, 40, -20, 0)\n P3 = XY(300, 80, -20, 0)\n"
+           " P4 = XY(270, 120, -20, 0)\n Integer a, b\n a = 1\n b = 4\n")
+    runs = []
+    for points in ("P1, P2, P3, P4", "P(1:4)", "P(a:b)"):
+        _, ctl, _ = run_source(SCARA + pts + f" Curve \"s\", O, 0, 4, {points}\n Go P1\n CVMove \"s\"\nFend\n",
+                               robot="gx8")
+        runs.append(ctl.trace.arrays()[2])
+    assert len(runs[0]) > 100 and all(np.array_equal(runs[0], r) for r in runs[1:])
+
+
+def test_a_range_of_points_outside_curve_is_a_type_mismatch():
+    with pytest.raises(SpelError) as err:
+        run_source("Function main\n Print P(1:4)\nFend\n", robot="gx8")
+    assert err.value.number == 2252 and err.value.span.line == 2
+
+
 def test_cvmove_closed_curve_returns_to_its_start():
     src = SCARA + (" P1 = XY(300, 0, -20, 0)\n P2 = XY(340, 40, -20, 0)\n P3 = XY(300, 80, -20, 0)\n"
                    " P4 = XY(260, 40, -20, 0)\n Curve \"c\", C, 0, 4, P1, P2, P3, P4\n Go P1\n CVMove \"c\"\nFend\n")

@@ -424,6 +424,9 @@ def _ja(interp, *joints):
 
 @values_fn("p", n=(1, 1))
 def _p(interp, k):
+    if isinstance(k, tuple) and k and k[0] == "pair":
+        raise SpelRuntimeError(2252, "Type mismatch: a range of points P(i:j) is a list of points, allowed in "
+                                     "Curve, not a single point")
     return interp.ctl.point(int(num(k)))
 
 
