@@ -127,6 +127,33 @@ def test_pass_runs_the_next_statement_before_the_last_point_and_stops_before_ano
     assert np.allclose(q[go[0] - 1], [40, 30, 0, 0, 0, 0], atol=1e-9)  # the Go starts from the last point
 
 
+def test_pass_on_off_items_switch_as_the_robot_passes_the_point_before_them():
+    """``Pass P1, On 3, P2, Off 3, P3``: each item takes effect where the segment to the point before it begins
+    to decelerate. By hand: only J1 moves, 30 deg a segment at Speed 30 / Accel 30 (135 deg/s, 845.51 deg/s^2):
+    0.1597 s and 10.78 deg of acceleration, so each segment decelerates from 10.78 deg before its point, while the
+    next segment starts: On at J1 = 19.22, Off at 49.22 (the first segment done), the next statement at 79.22."""
+    src = ("Function main\n Motor On\n Power High\n Speed 30\n Accel 30, 30\n Xqt 2, watch\n"
+           " Pass JA(30, 0, 0, 0, 0, 0), On 3, JA(60, 0, 0, 0, 0, 0), Off 3, JA(90, 0, 0, 0, 0, 0)\n"
+           " Print Oport(3), \" \", Agl(1)\n Wait 0.5\nFend\n"
+           "Function watch\n Wait Oport(3) = On\n Print Agl(1)\n Wait Oport(3) = Off\n Print Agl(1)\nFend\n")
+    out, ctl, _ = run_source(src)
+    on, off, after = out.splitlines()
+    xa = 0.5 * (CX4_A1 * 0.3) * (CX4_V1 * 0.3 / (CX4_A1 * 0.3)) ** 2
+    step = CX4_V1 * 0.3 * 0.001  # one sample at the cruise speed
+    assert float(on) == pytest.approx(30 - xa, abs=step)
+    assert float(off) == pytest.approx(60 - xa, abs=step)
+    assert after.split()[0] == "0" and float(after.split()[1]) == pytest.approx(90 - xa, abs=step)
+    assert np.allclose(ctl.q, [90, 0, 0, 0, 0, 0], atol=1e-9) and ctl.outputs.get(3, 0) == 0
+
+
+def test_pass_io_item_needs_a_point_before_it_and_a_valid_bit():
+    for src, number in ((" Pass On 1, JA(10, 0, 0, 0, 0, 0)\n", 2264),
+                        (" Pass JA(10, 0, 0, 0, 0, 0), On 70000, JA(20, 0, 0, 0, 0, 0)\n", 2263)):
+        with pytest.raises(SpelError) as err:
+            run_source("Function main\n Motor On\n" + src + "Fend\n")
+        assert err.value.number == number and err.value.span.line == 3
+
+
 def test_weight_above_the_robots_payload_is_refused():
     # CX4-A601S: 5 kg maximum load (reference robot data)
     out, ctl, _ = run_source("Function main\n Weight 4.5, 50\n Inertia 0.05\nFend\n")

@@ -107,16 +107,9 @@ def _savepoints(interp, frame, stmt):
 
 
 # ---- I/O -------------------------------------------------------------------------------------------------
-def _bitno(v):
-    k = int(_num(v))
-    if k < 0 or k > 65535:
-        raise SpelRuntimeError(2263, f"output number {k} out of range")
-    return k
-
-
 def _set_bit(interp, table, stmt, frame, value):
     vals = _values(interp, frame, stmt, 1, 4)
-    bit = _bitno(vals[0])
+    bit = V.bit_number(vals[0])
     table[bit] = value
     if len(vals) > 1 and vals[1] is not None:  # On bit, time: a pulse
         t = _num(vals[1])
@@ -558,7 +551,7 @@ def input_spec(text: str) -> tuple[int, int]:
 def _setsw(interp, frame, stmt):
     """``SetSw bit, 0|1``: set a standard input (RC+ virtual I/O); lets a second task play the cell."""
     bit, value = _values(interp, frame, stmt, 2, 2)
-    interp.ctl.inputs[_bitno(bit)] = 1 if _onoff(value, "SetSw") else 0
+    interp.ctl.inputs[V.bit_number(bit)] = 1 if _onoff(value, "SetSw") else 0
 
 
 @command("setin")

@@ -107,8 +107,10 @@ def exec_motion(interp, stmt: A.Motion, frame):
                parallel=m.parallel, **kw)
 
 
-def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, find=None, parallel=(), **kw):
-    """Start a motion and wait for it as the module docstring says."""
+def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, find=None, parallel=(), events=(),
+               **kw):
+    """Start a motion and wait for it as the module docstring says. ``events``: (index into the trajectory's
+    ``marks``, action) pairs, each action run when the motion reaches its mark (Pass's On/Off items)."""
     _clock(interp)
     ctl, sched = interp.ctl, interp.sched
     wait = ctl.must_wait(command)
@@ -156,6 +158,12 @@ def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, 
                 ctl.advance(sched.tick, line)
             else:
                 interp.exec_stmt(item.stmt, frame)
+    marks = run.traj.marks or []
+    for k, action in events:
+        if k < len(marks):  # (a refusal on the way: the marks after it are never reached)
+            wait_motion(run.start_tick + marks[k])
+            ctl.advance(sched.tick, line)
+            action()
     wait_motion(run.start_tick + run.handover)
     if run.error is not None:
         sched.sleep_until(max(sched.tick, run.end_tick))
@@ -166,14 +174,20 @@ def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, 
 
 
 def exec_pass(interp, stmt: A.Pass, frame):
-    targets = []
+    """``Pass p1 [, On|Off bit] [, p2 ...]``: an On/Off item takes effect as the robot passes the point before it
+    (when the segment to that point begins to decelerate; docs/semantics.md, "Pass")."""
+    targets, events = [], []
     for a in stmt.args:
-        if a is None:
-            continue
-        targets.append(interp.eval_point(a, frame))
+        if isinstance(a, A.PassIO):
+            if not targets:
+                raise SpelRuntimeError(2264, "Pass: an On/Off item needs a point before it")
+            bit = V.bit_number(interp.eval(a.bit, frame))
+            events.append((len(targets) - 1, lambda bit=bit, v=int(a.on): interp.ctl.outputs.__setitem__(bit, v)))
+        else:
+            targets.append(interp.eval_point(a, frame))
     if not targets:
         raise SpelRuntimeError(2264, "Pass needs at least one point")
-    run_motion(interp, frame, "pass", targets, stmt.span.line)
+    run_motion(interp, frame, "pass", targets, stmt.span.line, events=events)
 
 
 def joint_move(interp, frame, stmt, joints, command="go"):

@@ -59,6 +59,14 @@ def number(v, what: str = "value"):
     raise SpelRuntimeError(2252, f"Type mismatch: {what} must be a number, got {type_name(v)}")
 
 
+def bit_number(v) -> int:
+    """An I/O bit number, 0-65535 (else 2263)."""
+    k = int(number(v, "a bit number"))
+    if k < 0 or k > 65535:
+        raise SpelRuntimeError(2263, f"output number {k} out of range")
+    return k
+
+
 def type_name(v) -> str:
     if isinstance(v, bool):
         return "Boolean"

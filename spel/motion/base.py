@@ -162,6 +162,9 @@ class Trajectory:
     #: (N, 4, 4) TCP poses in base coordinates the samples were solved for (CP paths), or None: the trace takes
     #: its pose columns from them instead of a forward kinematics of every sample
     tcp: np.ndarray | None = None
+    #: Pass: per target reached, the sample count (from the start) at which its segment begins to decelerate
+    #: (where On/Off items after that point take effect)
+    marks: list | None = None
 
     @property
     def ticks(self) -> int:

@@ -187,7 +187,8 @@ def plan_pass(req: MotionRequest) -> Trajectory:
     return Trajectory(q=qs, duration=N * req.dt, kind="ptp",
                       decel_start=offsets[-1] * req.dt + last.decel_start, length=sum(s.length for s in segs),
                       error=error, progress=np.linspace(0, 1, N + 1)[1:] if N else None,
-                      stop=lambda k: joint_stop(qs, k, q_start, req.dt, dmax), q_start=q_start, dt=req.dt)
+                      stop=lambda k: joint_stop(qs, k, q_start, req.dt, dmax), q_start=q_start, dt=req.dt,
+                      marks=[o + s.handover for o, s in zip(offsets, segs) if s.error is None])
 
 
 __all__ = ["plan_jump", "plan_jump3", "plan_pass", "superpose", "compose", "Target"]

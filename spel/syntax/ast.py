@@ -299,8 +299,16 @@ class Motion(Stmt):
 
 
 @dataclass(slots=True)
+class PassIO(Expr):
+    """``On bit`` / ``Off bit`` between the points of a Pass."""
+
+    on: bool
+    bit: Expr
+
+
+@dataclass(slots=True)
 class Pass(Stmt):
-    args: list[Expr]
+    args: list[Expr]  # points, and PassIO items between them
 
 
 @dataclass(slots=True)

@@ -300,7 +300,10 @@ class ToAst(Transformer):
         return A.ParallelItem(None, c[0])
 
     def pass_stmt(self, c):
-        return A.Pass(self._span(c), list(c[1]))
+        return A.Pass(self._span(c), list(c[1:]))
+
+    def pass_io(self, c):
+        return A.PassIO(self._span_of_token(c[0]), c[0].type == "PASS_ON", c[1])
 
     # -- assignment and commands ------------------------------------------------------------------------------
     def assign_stmt(self, c):

@@ -8,6 +8,8 @@ Function main()
     Go P1 !D10; Print "x"; D90; Off 1!
     Jump P(i) C0 LimZ -50
     Go P1@1
+    Pass P1, On 2, P2 -X(5), Off 2, P(3)
+    Curve "c1", O, 0, 4, P(1:4), P(a:b)
     If(i > 1) Then Print(i)
     If Not(i) Then Wait(1)
     CP On
