@@ -105,8 +105,8 @@ static double clamp1(double x) { return x < -1.0 ? -1.0 : (x > 1.0 ? 1.0 : x); }
 /* ---- spherical-wrist IK ------------------------------------------------------------------------------ */
 
 /* Constant vector layout (spel.kinematics.kernels.SW_LAYOUT): v_flange (3), O2 (2), a (2), b (2), base angle,
- * K, a.a, b.b, s1, s2, s3, principal s1, s23 (2), sigma6, B (9), R0^T B (9), shoulder eps, wrist eps. */
-#define SW_NCONST 40
+ * K, a.a, b.b, s1, s2, s3, principal s1, s23 (2), sigma6, B (9), R0^T B (9), shoulder, wrist and reach eps. */
+#define SW_NCONST 41
 
 /* Joints (deg) of one flange pose F (16, row-major) on one branch, without turns: SphericalWristSolver._arm
  * and the principal-axis _wrist. Unreachable: NaN J1-J3, and J4-J6 solved with J1-J3 = 0. */
@@ -116,7 +116,7 @@ static void sw_sample(const double *F, const double *c, int hand_r, int elbow_a,
     double base = c[9], K = c[10], aa = c[11], bb = c[12], s1 = c[13], s2 = c[14], s3 = c[15];
     double ps1 = c[16], t2 = c[17], t3 = c[18], sigma6 = c[19];
     const double *B = c + 20, *C = c + 29;
-    double shoulder_eps = c[38], wrist_eps = c[39];
+    double shoulder_eps = c[38], wrist_eps = c[39], reach_eps = c[40];
     double r00 = F[0], r01 = F[1], r02 = F[2], px = F[3];
     double r10 = F[4], r11 = F[5], r12 = F[6], py = F[7];
     double r20 = F[8], r21 = F[9], r22 = F[10], pz = F[11];
@@ -135,7 +135,7 @@ static void sw_sample(const double *F, const double *c, int hand_r, int elbow_a,
     if (rr < shoulder_eps) q1 = q1_ref;
     double d0 = rho - o0, d1 = wz - o1;
     double cosarg = (((d0 * d0 + d1 * d1) - aa) - bb) / 2.0 / K;
-    int reach = fabs(cosarg) <= 1.0 + 1e-12;
+    int reach = fabs(cosarg) <= 1.0 + reach_eps;
     double ac = acos(clamp1(cosarg));
     double ang_d = atan2(d1, d0);
     double th3 = base + ac;
@@ -324,7 +324,8 @@ static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t n
 
 /* ---- SCARA IK ----------------------------------------------------------------------------------------- */
 
-/* scara(T (n,4,4), q_ref (4,), c (10,): J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs; hand_l,
+/* scara(T (n,4,4), q_ref (4,), c (11,): J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs, the reach
+ * tolerance; hand_l,
  * path, revolute_mask, lo (4,), hi (4,), out (n,4)): ScaraSolver.solve: J1, J2 from the XY of the
  * quill, J3 from Z, J4 from U; NaN where out of reach or tilted; on a path the revolute joints made continuous
  * from q_ref, else each on the turn nearest q_ref inside [lo, hi]. */
@@ -333,7 +334,7 @@ static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     Py_ssize_t n;
     if (get_rows(args[8], &b[5], 4, "out", &n) < 0) goto done;
     if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 4, 'd', 0, "q_ref") < 0 ||
-        get_buf(args[2], &b[2], 10, 'd', 0, "c") < 0 || get_buf(args[6], &b[3], 4, 'd', 0, "lo") < 0 ||
+        get_buf(args[2], &b[2], 11, 'd', 0, "c") < 0 || get_buf(args[6], &b[3], 4, 'd', 0, "lo") < 0 ||
         get_buf(args[7], &b[4], 4, 'd', 0, "hi") < 0)
         goto done;
     int hand_l = PyObject_IsTrue(args[3]), path = PyObject_IsTrue(args[4]);
@@ -348,7 +349,7 @@ static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         double *o = q + 4 * k;
         double x = t[3] - c1x, y = t[7] - c1y;
         double c2 = (x * x + y * y - a1 * a1 - a2 * a2) / (2 * a1 * a2);
-        int reach = fabs(c2) <= 1.0 + 1e-12;
+        int reach = fabs(c2) <= 1.0 + c[10];
         double th2 = acos(clamp1(c2)) * (hand_l ? 1.0 : -1.0);
         double th1 = atan2(y, x) - atan2(a2 * sin(th2), a1 + a2 * cos(th2));
         double u = atan2(t[4], t[0]) * RAD2DEG;

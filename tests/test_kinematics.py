@@ -127,3 +127,28 @@ def test_cx4_ik_is_exact_at_the_wrist_singularity():
             qs, ok = r.solver.solve(T[None], q + rng.normal(0, 1, 6), r.solver.config_of(q), path=path)
             assert ok[0]
             assert np.abs(r.fk(qs[0]) @ tool - T @ tool).max() < 1e-6
+
+
+def test_cx4_target_at_full_stretch_is_reachable():
+    """A straight arm (J3 where the wrist centre is farthest from J2's axis, found here by scanning FK, not by
+    the IK's own constants) comes back through FK a few 1e-12 past the reach limit; it must still solve, with
+    and without the compiled kernels (the model's axes meet to ~1e-10 mm: ik.REACH_EPS)."""
+    from spel import native
+
+    r = load_robot("cx4")
+    v_flange = r.solver.v_flange
+
+    def reach(q3):  # distance of the wrist centre from J2's axis (X through (0, 60, 320) mm: robots/cx4.urdf)
+        T = r.fk(np.array([0.0, 0.0, q3, 0.0, 0.0, 0.0]))
+        w = T[:3, 3] - T[:3, :3] @ v_flange
+        return np.hypot(w[1] - 60.0, w[2] - 320.0)
+
+    lo, hi = 0.0, 180.0  # golden-section search for the farthest J3
+    for _ in range(200):
+        a, b = lo + (hi - lo) * 0.382, lo + (hi - lo) * 0.618
+        lo, hi = (a, hi) if reach(a) < reach(b) else (lo, b)
+    q = np.array([20.0, -30.0, (lo + hi) / 2, 40.0, 50.0, 60.0])
+    for on in (True, False):
+        with native.use_kernels(on):
+            sol, ok = r.solver.solve(r.fk(q)[None], q)
+        assert ok[0] and np.abs(sol[0] - q).max() < 1e-6

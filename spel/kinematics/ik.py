@@ -30,6 +30,10 @@ from .kernels import (bitmask, numeric_ik, scara, spherical_wrist_constants, sph
 SHOULDER_EPS = 1e-6
 #: Below this |sin J5| the wrist is singular (J4 and J6 turn about one line).
 WRIST_EPS = 1e-9
+#: |cos| of the elbow (6-axis J3, SCARA J2) up to 1 + REACH_EPS is reachable (a straight arm): a target at full
+#: stretch, taught by joints, comes back through FK with |cos| up to ~2e-12 above 1 (the model's axes meet to
+#: ~1e-10 mm), and must not be refused as out of reach.
+REACH_EPS = 1e-9
 #: Samples per block in batch kinematics: the arrays stay in cache and numpy's (3n, 3) @ (3, 3) products stay
 #: below the size at which OpenBLAS starts threads (slower on a busy 2-core machine, docs/semantics.md).
 CHUNK = 4096
@@ -246,7 +250,7 @@ class SphericalWristSolver(Solver):
         aa, bb = self._arm_norms
         C = ((d0 * d0 + d1 * d1) - aa - bb) / 2.0
         cosarg = C / K
-        reach = np.abs(cosarg) <= 1.0 + 1e-12
+        reach = np.abs(cosarg) <= 1.0 + REACH_EPS
         acos = np.arccos(np.minimum(np.maximum(cosarg, -1.0), 1.0))  # = np.clip, without its wrapper
         ang_d = np.arctan2(d1, d0)
         # both elbow solutions at once, as rows 0 (base + acos) and 1 (base - acos) of (2, N) arrays
@@ -368,7 +372,7 @@ class SphericalWristSolver(Solver):
         (a0, a1), (b0, b1) = self._a_list, self._b_list
         A, Bc, K, base, ab2 = self._arm_consts
         cosarg = ((d0 * d0 + d1 * d1) - ab2) / 2.0 / K
-        if not abs(cosarg) <= 1.0 + 1e-12:
+        if not abs(cosarg) <= 1.0 + REACH_EPS:
             q123 = [nan, nan, nan]
         else:
             acos = math.acos(min(max(cosarg, -1.0), 1.0))
@@ -424,7 +428,7 @@ class SphericalWristSolver(Solver):
     def _kernel_consts(self) -> np.ndarray:
         c = self.__dict__.get("_kc")
         if c is None:
-            c = self.__dict__["_kc"] = spherical_wrist_constants(self, SHOULDER_EPS, WRIST_EPS)
+            c = self.__dict__["_kc"] = spherical_wrist_constants(self, SHOULDER_EPS, WRIST_EPS, REACH_EPS)
         return c
 
     @property
@@ -516,8 +520,8 @@ class ScaraSolver(Solver):
     def _kernel_consts(self) -> np.ndarray:
         c = self.__dict__.get("_kc")
         if c is None:
-            c = self.__dict__["_kc"] = np.array([*self.c1, self.a1, self.a2, self.z0, self.u0, *self.signs],
-                                                dtype=np.float64)
+            c = self.__dict__["_kc"] = np.array([*self.c1, self.a1, self.a2, self.z0, self.u0, *self.signs,
+                                                 REACH_EPS], dtype=np.float64)
         return c
 
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
@@ -530,7 +534,7 @@ class ScaraSolver(Solver):
             return q, ~np.isnan(q).any(axis=1)
         x, y = T[:, 0, 3] - self.c1[0], T[:, 1, 3] - self.c1[1]
         c2 = (x * x + y * y - self.a1 ** 2 - self.a2 ** 2) / (2 * self.a1 * self.a2)
-        reach = np.abs(c2) <= 1.0 + 1e-12
+        reach = np.abs(c2) <= 1.0 + REACH_EPS
         q2 = np.arccos(np.clip(c2, -1, 1)) * (1.0 if cfg.hand == "L" else -1.0)
         q1 = np.arctan2(y, x) - np.arctan2(self.a2 * np.sin(q2), self.a1 + self.a2 * np.cos(q2))
         u = np.degrees(np.arctan2(T[:, 1, 0], T[:, 0, 0]))

@@ -14,10 +14,10 @@ from .. import native
 
 #: Layout of the constant vector of the spherical-wrist kernels (built by :func:`spherical_wrist_constants`):
 #: v_flange (3), O2 (2), a (2), b (2), base angle, K, a.a, b.b, s1, s2, s3, principal s1, s23 (2), sigma6,
-#: B (9, row-major), R0^T B (9, row-major), shoulder eps, wrist eps.
+#: B (9, row-major), R0^T B (9, row-major), shoulder eps, wrist eps, reach eps.
 SW_LAYOUT = ("v0", "v1", "v2", "o0", "o1", "a0", "a1", "b0", "b1", "base", "K", "aa", "bb", "s1", "s2", "s3",
              "ps1", "t2", "t3", "sigma6") + tuple(f"B{i}{j}" for i in range(3) for j in range(3)) + \
-            tuple(f"C{i}{j}" for i in range(3) for j in range(3)) + ("shoulder_eps", "wrist_eps")
+            tuple(f"C{i}{j}" for i in range(3) for j in range(3)) + ("shoulder_eps", "wrist_eps", "reach_eps")
 
 
 def bitmask(flags) -> int:
@@ -56,8 +56,8 @@ def spherical_wrist_target(T, q_ref, consts, hand_r: bool, elbow_a: bool, wrist_
 def scara(T, q_ref, consts, hand_l: bool, path: bool, revolute_mask: int, lo, hi):
     """Joints (N, 4) of SCARA quill poses T (N, 4, 4) on one hand (``ScaraSolver.solve``): NaN out of reach
     or tilted; on a path the revolute joints made continuous from ``q_ref``, else each on the turn nearest it
-    inside [lo, hi]. ``consts``: J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs. None when the
-    kernels are off."""
+    inside [lo, hi]. ``consts``: J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs, the reach
+    tolerance. None when the kernels are off."""
     k = native.kernels()
     if k is None:
         return None
@@ -106,13 +106,14 @@ def xyzuvw_of(T, gimbal_eps: float):
     return out
 
 
-def spherical_wrist_constants(solver, shoulder_eps: float, wrist_eps: float) -> np.ndarray:
+def spherical_wrist_constants(solver, shoulder_eps: float, wrist_eps: float, reach_eps: float) -> np.ndarray:
     """The constant vector (layout ``SW_LAYOUT``) of a ``SphericalWristSolver`` with principal arm axes."""
     A, Bc, K, base, _ = solver._arm_consts
     aa, bb = solver._arm_norms
     ps1, (t2, t3) = solver._principal_arm
     vals = [*solver.v_flange, *solver.O2, *solver.a, *solver.b, base, K, aa, bb, solver.s1, solver.s2, solver.s3,
-            ps1, t2, t3, solver.sigma6, *solver.B.ravel(), *solver._R0tB.ravel(), shoulder_eps, wrist_eps]
+            ps1, t2, t3, solver.sigma6, *solver.B.ravel(), *solver._R0tB.ravel(), shoulder_eps, wrist_eps,
+            reach_eps]
     out = np.array(vals, dtype=np.float64)
     assert len(out) == len(SW_LAYOUT)
     return out
