@@ -15,6 +15,12 @@ import pytest
 from spel import native
 
 if not native.available():
+    import shutil
+
+    # in CI, where a C compiler is on PATH, the install must have built the kernels: a failed build (or one
+    # older than csrc/) is an error there, not a skip that would hide it
+    if os.environ.get("CI") and (shutil.which("cc") or shutil.which("gcc")):
+        raise RuntimeError(f"CI with a C compiler, but {native.status()}")
     pytest.skip(f"compiled kernels not built: {native.status()}", allow_module_level=True)
 
 from spel.console import Console  # noqa: E402
