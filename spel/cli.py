@@ -27,11 +27,22 @@ def _version() -> str:
     return f"spel {v}; {native.status()}"
 
 
+class _VersionAction(argparse.Action):
+    """``--version``: the version line is made only when asked for (it loads the kernels: not at every start)."""
+
+    def __init__(self, option_strings, dest, **kw):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(_version())
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="spel", description="Emulator for Epson RC+ SPEL+ programs")
     parser.add_argument("--debug", action="store_true", help="show Python tracebacks of internal errors")
-    parser.add_argument("--version", action="version", version=_version(),
-                        help="print the version and whether the compiled kernels run")
+    parser.add_argument("--version", action=_VersionAction, help="print the version and whether the compiled "
+                                                                  "kernels run")
     sub = parser.add_subparsers(dest="cmd", required=True)
     for name in FRONTENDS:
         try:

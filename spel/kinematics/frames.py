@@ -133,7 +133,11 @@ def make_pose(R, t):
 
 
 def skew(w):
+    """Skew matrices [w]x (..., 3, 3) of vectors w (..., 3)."""
     w = np.asarray(w, dtype=np.float64)
+    if w.ndim == 1:  # one vector: its entries written out (a few numbers, where numpy's per-call cost dominates)
+        x, y, z = w.tolist()
+        return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
     K = np.zeros(w.shape[:-1] + (3, 3))
     K[..., 0, 1], K[..., 0, 2] = -w[..., 2], w[..., 1]
     K[..., 1, 0], K[..., 1, 2] = w[..., 2], -w[..., 0]
@@ -229,7 +233,6 @@ def slerp_between(R0, R1):
     if angle < 1e-15:
         zero = np.zeros((3, 3))
         return Slerp(R0, zero, zero, 0.0), angle * RAD2DEG
-    x, y, z = x / angle, y / angle, z / angle
-    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])  # skew of the unit axis
+    K = skew((x / angle, y / angle, z / angle))  # of the unit axis
     R0K = R0 @ K
     return Slerp(R0, R0K, R0K @ K, angle), angle * RAD2DEG

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -150,29 +151,19 @@ class Solver:
             q[:, rev] = nearest_turn(q[:, rev], q_ref[rev], r.range[rev, 0], r.range[rev, 1])
         return q
 
-    @property
+    @cached_property
     def _revolute(self) -> np.ndarray:
-        rev = self.__dict__.get("_rev")
-        if rev is None:
-            rev = self.__dict__["_rev"] = np.flatnonzero(~np.asarray(self.robot.prismatic))
-        return rev
+        return np.flatnonzero(~np.asarray(self.robot.prismatic))
 
-    @property
+    @cached_property
     def _range_cols(self):
         """(lower, upper) joint limits as two contiguous arrays."""
-        r = self.__dict__.get("_rc")
-        if r is None:
-            r = self.__dict__["_rc"] = (np.ascontiguousarray(self.robot.range[:, 0]),
-                                        np.ascontiguousarray(self.robot.range[:, 1]))
-        return r
+        return np.ascontiguousarray(self.robot.range[:, 0]), np.ascontiguousarray(self.robot.range[:, 1])
 
-    @property
+    @cached_property
     def _revolute_mask(self) -> int:
         """Bit j set for each revolute joint (turned, and made continuous along a path, by the kernels)."""
-        m = self.__dict__.get("_um")
-        if m is None:
-            m = self.__dict__["_um"] = bitmask(~np.asarray(self.robot.prismatic, dtype=bool))
-        return m
+        return bitmask(~np.asarray(self.robot.prismatic, dtype=bool))
 
     def config_of_cached(self, q) -> Config:
         """``config_of(q)``, remembered for the last few joint vectors (every motion asks it of its start)."""
@@ -424,54 +415,42 @@ class SphericalWristSolver(Solver):
             q[j] = _nearest_turn_one(q[j], float(q_ref[j]), rng[j, 0], rng[j, 1])
         return q
 
-    @property
+    @cached_property
     def _kernel_consts(self) -> np.ndarray:
-        c = self.__dict__.get("_kc")
-        if c is None:
-            c = self.__dict__["_kc"] = spherical_wrist_constants(self, SHOULDER_EPS, WRIST_EPS, REACH_EPS)
-        return c
+        return spherical_wrist_constants(self, SHOULDER_EPS, WRIST_EPS, REACH_EPS)
 
-    @property
-    def _v_list(self):
-        return self._lists()["v"]
-
-    @property
-    def _a_list(self):
-        return self._lists()["a"]
-
-    @property
-    def _b_list(self):
-        return self._lists()["b"]
-
-    @property
+    # the solver's constants as Python floats (for _solve_one and the kernels), computed once
+    @cached_property
     def _arm_consts(self):
-        return self._lists()["arm"]
+        """(A = a.b, Bc = a x b, K = |(A, Bc)|, the angle atan2(Bc, A), a.a + b.b)."""
+        a, b = self.a, self.b
+        A, Bc = float(a @ b), float(a[1] * b[0] - a[0] * b[1])
+        return A, Bc, math.hypot(A, Bc), math.atan2(Bc, A), float(a @ a + b @ b)
 
-    @property
+    @cached_property
     def _arm_norms(self):
         """(a.a, b.b) as numpy computes them (``a @ a``), for ``_arm``."""
-        return self._lists()["norms"]
+        return self.a @ self.a, self.b @ self.b
 
-    @property
+    @cached_property
+    def _v_list(self):
+        return self.v_flange.tolist()
+
+    @cached_property
+    def _a_list(self):
+        return self.a.tolist()
+
+    @cached_property
+    def _b_list(self):
+        return self.b.tolist()
+
+    @cached_property
     def _R0tB_list(self):
-        return self._lists()["C"]
+        return self._R0tB.tolist()
 
-    @property
+    @cached_property
     def _B_list(self):
-        return self._lists()["B"]
-
-    def _lists(self) -> dict:
-        """The solver's constants as Python floats (for ``_solve_one``), computed once."""
-        out = self.__dict__.get("_const_lists")
-        if out is None:
-            a, b = self.a, self.b
-            A = float(a @ b)
-            Bc = float(a[1] * b[0] - a[0] * b[1])
-            out = self.__dict__["_const_lists"] = {
-                "v": self.v_flange.tolist(), "a": a.tolist(), "b": b.tolist(), "C": self._R0tB.tolist(),
-                "B": self.B.tolist(), "arm": (A, Bc, math.hypot(A, Bc), math.atan2(Bc, A), float(a @ a + b @ b)),
-                "norms": (a @ a, b @ b)}
-        return out
+        return self.B.tolist()
 
 
 def _nearest_turn_one(angle: float, ref: float, lo: float, hi: float) -> float:
@@ -516,13 +495,9 @@ class ScaraSolver(Solver):
     def config_of(self, q) -> Config:
         return Config(hand="L" if q[1] * self.signs[1] > 0 else "R")
 
-    @property
+    @cached_property
     def _kernel_consts(self) -> np.ndarray:
-        c = self.__dict__.get("_kc")
-        if c is None:
-            c = self.__dict__["_kc"] = np.array([*self.c1, self.a1, self.a2, self.z0, self.u0, *self.signs,
-                                                 REACH_EPS], dtype=np.float64)
-        return c
+        return np.array([*self.c1, self.a1, self.a2, self.z0, self.u0, *self.signs, REACH_EPS], dtype=np.float64)
 
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)

@@ -199,14 +199,10 @@ def profile_samples(prof, dt: float):
 def _path_limits(robot, dt: float):
     """(lower, upper, step limit) of the joint path checks: the range with ``robot.out_of_range``'s tolerance,
     and the most a joint may move in one sample of a CP path; computed once per robot and dt."""
-    cache = robot.__dict__.setdefault("_path_limit_cache", {})
-    key = (id(robot.range), id(robot.vmax), float(dt))
-    out = cache.get(key)
-    if out is None:
-        out = cache[key] = (np.ascontiguousarray(robot.range[:, 0] - 1e-7),
-                            np.ascontiguousarray(robot.range[:, 1] + 1e-7),
-                            np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9))
-    return out
+    return remember(robot.__dict__.setdefault("_path_limit_cache", {}), (id(robot.range), id(robot.vmax), float(dt)),
+                    lambda: (np.ascontiguousarray(robot.range[:, 0] - 1e-7),
+                             np.ascontiguousarray(robot.range[:, 1] + 1e-7),
+                             np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9)))
 
 
 def check_joint_path(robot, q_start, q, dt, cp: bool):
