@@ -219,16 +219,21 @@ def format_rows(matrix: np.ndarray, fmt: str, prefix: str = "", suffix: str = "\
     return ((prefix + fmt + suffix) * len(matrix)) % tuple(matrix.ravel().tolist())
 
 
-def csv_rows(chunk: TraceChunk, dt: float, decimals: int = 6):
-    """CSV text of one chunk, in batches of at most :data:`FORMAT_BATCH` rows."""
-    names = all_columns(chunk.q.shape[1])
-    fmt = row_format(names, decimals)
-    for a in range(0, len(chunk), FORMAT_BATCH):
-        part = TraceChunk(chunk.ticks[a:a + FORMAT_BATCH], chunk.line[a:a + FORMAT_BATCH],
-                          chunk.q[a:a + FORMAT_BATCH], chunk.pose[a:a + FORMAT_BATCH], chunk.context)
+def batches(chunk: TraceChunk):
+    """``chunk`` in pieces of at most :data:`FORMAT_BATCH` rows (bounds the memory of formatting one)."""
+    step = FORMAT_BATCH
+    for a in range(0, len(chunk), step):
+        yield TraceChunk(chunk.ticks[a:a + step], chunk.line[a:a + step], chunk.q[a:a + step],
+                         chunk.pose[a:a + step], chunk.context)
+
+
+def csv_rows(chunk: TraceChunk, dt: float, decimals: int = 6, prefix: str = "", suffix: str = "\n"):
+    """Text of one chunk, each row ``prefix + row + suffix`` (CSV by default), in :func:`batches`."""
+    fmt = row_format(all_columns(chunk.q.shape[1]), decimals)
+    for part in batches(chunk):
         m = part.matrix(dt)
         m[:, 2:] = clean(m[:, 2:], decimals)
-        yield format_rows(m, fmt)
+        yield format_rows(m, fmt, prefix, suffix)
 
 
 _UMASK = os.umask(0o022)

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 from ..errors import SpelError, SpelSyntaxError
 from ..interp import values as V
 from ..interp.control import ControlFlow, TaskQuit
-from ..interp.program import walk_lists, walk_stmts
+from ..interp.program import walk_stmts
 from ..syntax import ast as A
 from ..syntax.parser import parse_statements
 
@@ -472,4 +472,4 @@ def _function_at(program, file: str, line: int):
     return owner
 
 
-__all__ = ["Tracer", "Breakpoint", "DebuggerQuit", "parse_expressions", "NOT_EXECUTABLE", "walk_lists"]
+__all__ = ["Tracer", "Breakpoint", "DebuggerQuit", "parse_expressions", "NOT_EXECUTABLE"]

@@ -12,18 +12,18 @@ from __future__ import annotations
 
 import cmd
 import os
-import sys
 
 from ..errors import SpelError
 from ..interp import values as V
 from ..interp.interpreter import run_in_big_stack
+from ..interp.program import walk_lists
 from ..points import Point
 from ..syntax import ast as A
 from ..syntax.preprocess import read_source
 from ..console import COMMAND_FUNCTION
+from ..terminal import isatty, load_history, read_line, save_history
 from .core import DEBUG_FILE, DebuggerQuit, Tracer, parse_expressions
 
-HISTORY_FILE = "~/.spel_history"
 CONTEXT_LINES = 5  # list shows this many lines either side
 
 #: The order ``help`` lists the commands in.
@@ -53,7 +53,7 @@ class Debugger(Tracer, cmd.Cmd):
     def __init__(self, interp, stdin=None, stdout=None, commands=(), restart=None):
         Tracer.__init__(self, interp)
         cmd.Cmd.__init__(self, stdin=stdin, stdout=stdout)
-        self.tty = stdin is None and _isatty(sys.stdin) and _isatty(sys.stdout)
+        self.tty = isatty(self.stdin) and isatty(self.stdout)
         self.use_rawinput = self.tty
         self.cmdqueue = list(commands)
         self.restart = restart
@@ -156,25 +156,9 @@ class Debugger(Tracer, cmd.Cmd):
         self._setup_readline()
         stop = None
         while not stop:
-            if self.cmdqueue:
-                line = self.cmdqueue.pop(0)
-                self.stdout.write(self.prompt + line + "\n")
-            elif self.use_rawinput:
-                try:
-                    line = input(self.prompt)
-                except EOFError:
-                    self.stdout.write("\n")
-                    line = "EOF"
-            else:
-                self.stdout.write(self.prompt)
-                self.stdout.flush()
-                line = self.stdin.readline()
-                if not line:
-                    self.stdout.write("\n")
-                    line = "EOF"
-                else:
-                    line = line.rstrip("\r\n")
-                    self.stdout.write(line + "\n")
+            line = read_line(self.prompt, self.cmdqueue, self.use_rawinput, self.stdin, self.stdout)
+            if line is None:
+                line = "EOF"
             line = self.precmd(line)
             stop = self.onecmd(line)
             stop = self.postcmd(stop, line)
@@ -218,10 +202,7 @@ class Debugger(Tracer, cmd.Cmd):
         readline.set_completer(self.complete)
         readline.set_completer_delims(" \t\n;,()=")
         readline.parse_and_bind(f"{self.completekey}: complete")
-        try:
-            readline.read_history_file(os.path.expanduser(HISTORY_FILE))
-        except OSError:
-            pass
+        load_history()
 
     def _save_history(self):
         save_history(self._readline_ready)
@@ -258,8 +239,7 @@ class Debugger(Tracer, cmd.Cmd):
         return lines[line - 1] if 0 < line <= len(lines) else ""
 
     def _where_of(self, frame):
-        span = frame.stmt.span if frame.stmt is not None else frame.function.span
-        return span.file, span.line
+        return frame.span.file, frame.span.line
 
     def print_location(self, frame=None):
         frame = frame or self.frame
@@ -587,7 +567,7 @@ class Debugger(Tracer, cmd.Cmd):
                 names.setdefault(fn.key, fn.name)
                 for p in fn.params:
                     names.setdefault(p.name.lower(), p.name)
-                for lst in _stmt_lists(fn.body):
+                for lst in walk_lists(fn.body):
                     for s in lst:
                         if isinstance(s, A.Decl):
                             for v in s.vars:
@@ -767,30 +747,4 @@ def _dedent(doc: str) -> str:
     return (first + "\n" + textwrap.dedent(rest)).rstrip()
 
 
-def _stmt_lists(body):
-    from ..interp.program import walk_lists
-
-    return walk_lists(body)
-
-
-def _isatty(f) -> bool:
-    try:
-        return bool(f.isatty())
-    except (AttributeError, ValueError):
-        return False
-
-
 __all__ = ["Debugger", "format_value", "type_title"]
-
-
-def save_history(enabled: bool):
-    """Write the readline history (shared by ``spel debug`` and ``spel shell``) when ``enabled``."""
-    if not enabled:
-        return
-    try:
-        import readline
-
-        readline.set_history_length(1000)
-        readline.write_history_file(os.path.expanduser(HISTORY_FILE))
-    except (ImportError, OSError):
-        pass

@@ -19,11 +19,10 @@ Waiting here is thread hand-off only: the simulated clock does not depend on it.
 from __future__ import annotations
 
 import queue
-import threading
 from dataclasses import dataclass, field
 
 from ..errors import SpelError
-from ..interp.interpreter import run_in_big_stack
+from ..interp.scheduler import start_thread
 from .core import DebuggerQuit, Tracer, parse_expressions
 
 RESUMING = ("step", "next", "until", "finish", "walk", "continue", "quit")
@@ -69,7 +68,7 @@ class ThreadedTracer(Tracer):
 
         def body():
             try:
-                run_in_big_stack(self.interp.run, function)
+                self.interp.run(function)
                 event = Ended()
             except DebuggerQuit:
                 event = Ended(quit=True)
@@ -78,7 +77,7 @@ class ThreadedTracer(Tracer):
             self.ended = True
             self._events.put(event)
 
-        threading.Thread(target=body, name="spel-debuggee", daemon=True).start()
+        start_thread(body, "spel-debuggee", daemon=True)
         return self.wait()
 
     def wait(self):
@@ -101,7 +100,7 @@ class ThreadedTracer(Tracer):
                          [bp.number for bp in breakpoints]), task, list(task.frames))
 
     def user_return(self, task, frame, caller, value):
-        span = caller.stmt.span if caller.stmt is not None else caller.function.span
+        span = caller.span
         self._serve(Stop("return", task.number, span.file, span.line, caller.function.name, "finish", value=value),
                      task, task.frames[:task.frames.index(frame)])
 
@@ -153,15 +152,10 @@ class ThreadedTracer(Tracer):
         elif name == "execute":
             self.run_statements(args[0], frame)
         elif name == "stack":
-            return [(f.function.name, *self._place(f)) for f in stack]
+            return [(f.function.name, f.span.file, f.span.line) for f in stack]
         else:
             raise ValueError(f"unknown request {name!r}")
         return None
-
-    @staticmethod
-    def _place(frame):
-        span = frame.stmt.span if frame.stmt is not None else frame.function.span
-        return span.file, span.line
 
 
 __all__ = ["ThreadedTracer", "Stop", "Ended"]

@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from ..errors import SpelError
-from .run import add_run_options, bad_dt
+from .run import add_run_options, bad_dt, open_run_session
 
 
 def add_parser(sub):
@@ -18,29 +18,19 @@ def add_parser(sub):
 
 def debug(args) -> int:
     from ..debugger.repl import Debugger
-    from ..project import open_session
 
     if bad_dt(args):
         return 2
 
     def session():
-        s = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt, out=sys.stdout,
-                         inp=sys.stdin, max_time=args.max_time, max_steps=args.max_steps, realtime=args.realtime)
-        s.controller.inputs.update(dict(getattr(args, "input", [])))
-        return s.interpreter
+        return open_run_session(args, out=sys.stdout, inp=sys.stdin).interpreter
 
     try:
         interp = session()
     except SpelError as e:
         print(e.format(), file=sys.stderr)
         return 1
-    dbg = Debugger(interp, stdin=None if _terminal() else sys.stdin, stdout=sys.stdout,
+    dbg = Debugger(interp, stdin=sys.stdin, stdout=sys.stdout,
                    commands=args.command, restart=session)
     return dbg.run(args.function)
 
-
-def _terminal() -> bool:
-    try:
-        return sys.stdin.isatty() and sys.stdout.isatty()
-    except (AttributeError, ValueError):
-        return False

@@ -20,6 +20,16 @@ def add_run_options(p):
                    help="set a standard input bit before the run (repeatable), e.g. --input 8=1")
 
 
+def open_run_session(args, **io):
+    """The session the options of :func:`add_run_options` describe (``--input`` bits set); ``io``: out, inp."""
+    from ..project import open_session
+
+    session = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt, max_time=args.max_time,
+                           max_steps=args.max_steps, realtime=args.realtime, **io)
+    session.controller.inputs.update(dict(args.input))
+    return session
+
+
 def bad_dt(args) -> bool:
     """True (after saying why on stderr) when ``--dt`` is not a sample period in (0, 1] s; nan is refused too."""
     if 0 < args.dt <= 1:
@@ -62,7 +72,6 @@ def _input_spec(text):
 
 def run(args) -> int:
     from ..interp.interpreter import run_in_big_stack
-    from ..project import open_session
     from ..tracetools.formats import NullSink, format_for, open_sink
     from ..tracetools.report import MotionReport
 
@@ -81,9 +90,7 @@ def run(args) -> int:
     report = None
     status = 0
     try:
-        session = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt,
-                               max_time=args.max_time, max_steps=args.max_steps, realtime=args.realtime)
-        session.controller.inputs.update(dict(args.input))
+        session = open_run_session(args)
         trace = session.controller.trace
         if args.report or args.report_json:
             report = MotionReport(session.controller)

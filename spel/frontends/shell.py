@@ -7,17 +7,15 @@ prompt ``...``, until it is closed. Errors print ``error NNNN: message`` and the
 """
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
 from ..errors import SpelError
-from ..debugger.repl import save_history
 from ..interp.control import TaskQuit
+from ..terminal import isatty, load_history, read_line, save_history
 from .run import bad_dt
 
 PROMPT, MORE = "> ", "... "
-HISTORY_FILE = "~/.spel_history"
 HELP = """Type SPEL+ statements; they run at once: Motor On, Go P1, Print Here, TLSet 1, XY(0, 0, 100, 0, 0, 0).
 Where [local]          the current position (and the joints)
 PList [first[, last]]  the defined points
@@ -68,31 +66,13 @@ class CommandWindow:
         self.console = console
         self.stdin, self.stdout = stdin, stdout
         self.queue = list(commands)
-        self.tty = _isatty(stdin) and _isatty(stdout)
+        self.tty = isatty(stdin) and isatty(stdout)
         self.status = 0
         if self.tty:
-            _setup_readline()
+            load_history()
 
     def read(self, prompt: str) -> str | None:
-        if self.queue:
-            line = self.queue.pop(0)
-        elif self.tty:
-            try:
-                return input(prompt)
-            except EOFError:
-                self.stdout.write("\n")
-                return None
-        else:
-            self.stdout.write(prompt)
-            line = self.stdin.readline()
-            if not line:
-                self.stdout.write("\n")
-                return None
-            line = line.rstrip("\r\n")
-            self.stdout.write(line + "\n")
-            return line
-        self.stdout.write(prompt + line + "\n")
-        return line
+        return read_line(prompt, self.queue, self.tty, self.stdin, self.stdout)
 
     def loop(self) -> int:
         try:
@@ -142,21 +122,3 @@ def _message(e: SpelError) -> str:
     text = f"error {e.number}: {e.message}"
     context = getattr(e, "context", "")
     return f"{text}\n{context}" if context else text
-
-
-def _isatty(f) -> bool:
-    try:
-        return bool(f.isatty())
-    except (AttributeError, ValueError):
-        return False
-
-
-def _setup_readline():
-    try:
-        import readline
-
-        readline.read_history_file(os.path.expanduser(HISTORY_FILE))
-    except (ImportError, OSError):
-        pass
-
-

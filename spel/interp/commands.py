@@ -132,7 +132,7 @@ for _name, _table, _value in (("on", "outputs", 1), ("off", "outputs", 0), ("mem
     command(_name)(_bit_setter(_table, _value))
 
 
-def _set_port(table, port, value, width):
+def set_port(table, port, value, width):
     for i in range(width):
         table[port * width + i] = (value >> i) & 1
 
@@ -140,19 +140,19 @@ def _set_port(table, port, value, width):
 @command("out")
 def _out(interp, frame, stmt):
     port, value = _values(interp, frame, stmt, 2, 2)
-    _set_port(interp.ctl.outputs, int(_num(port)), int(_num(value)), 8)
+    set_port(interp.ctl.outputs, int(_num(port)), int(_num(value)), 8)
 
 
 @command("outw")
 def _outw(interp, frame, stmt):
     port, value = _values(interp, frame, stmt, 2, 2)
-    _set_port(interp.ctl.outputs, int(_num(port)), int(_num(value)), 16)
+    set_port(interp.ctl.outputs, int(_num(port)), int(_num(value)), 16)
 
 
 @command("memout")
 def _memout(interp, frame, stmt):
     port, value = _values(interp, frame, stmt, 2, 2)
-    _set_port(interp.ctl.memio, int(_num(port)), int(_num(value)), 8)
+    set_port(interp.ctl.memio, int(_num(port)), int(_num(value)), 8)
 
 
 @command("tmreset")
@@ -557,13 +557,13 @@ def _setsw(interp, frame, stmt):
 @command("setin")
 def _setin(interp, frame, stmt):
     port, value = _values(interp, frame, stmt, 2, 2)
-    _set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFF, 8)
+    set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFF, 8)
 
 
 @command("setinw")
 def _setinw(interp, frame, stmt):
     port, value = _values(interp, frame, stmt, 2, 2)
-    _set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFFFF, 16)
+    set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFFFF, 16)
 
 
 # ---- vision: a documented stub with configurable results -----------------------------------------------------

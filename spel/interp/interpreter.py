@@ -26,7 +26,7 @@ from .control import (ControlFlow, ExitDo, ExitFor, ExitFunction, GotoSignal, Re
 from . import motion_stmt
 from .limits import array_bound, check_array_size
 from .program import Program, walk_lists, walk_stmts
-from .scheduler import NEVER, Scheduler, Task
+from .scheduler import NEVER, Scheduler, Task, start_thread
 
 MAX_CALL_DEPTH = 256
 PYTHON_RECURSION_LIMIT = 20000
@@ -88,8 +88,13 @@ class Frame:
         self.task = task
 
     @property
+    def span(self):
+        """Where the frame is: its current statement, or its Function line before the first one."""
+        return self.stmt.span if self.stmt is not None else self.function.span
+
+    @property
     def line(self) -> int:
-        return self.stmt.span.line if self.stmt else self.function.span.line
+        return self.span.line
 
 
 class TaskErrorState:
@@ -960,13 +965,7 @@ def run_in_big_stack(fn, *args):
         finally:
             done.set()
 
-    old = threading.stack_size()
-    threading.stack_size(256 * 1024 * 1024)
-    try:
-        th = threading.Thread(target=target, name="spel-main")
-        th.start()
-    finally:
-        threading.stack_size(old)
+    th = start_thread(target, "spel-main")
     try:
         done.wait()  # not th.join(): a join interrupted by Ctrl+C may mark a running thread stopped (CPython 3.11)
     except KeyboardInterrupt:  # Ctrl+C: stop the program's thread before anyone closes its trace

@@ -22,6 +22,18 @@ MAX_TASKS = 32
 TASK_STACK = 256 * 1024 * 1024  # bytes of (virtual) stack per task thread: deep SPEL+ recursion needs it
 
 
+def start_thread(target, name: str, daemon: bool | None = None) -> threading.Thread:
+    """Start ``target()`` in a thread with a :data:`TASK_STACK` stack (the program threads: deep SPEL+ recursion)."""
+    old = threading.stack_size()
+    threading.stack_size(TASK_STACK)
+    try:
+        th = threading.Thread(target=target, name=name, daemon=daemon)
+        th.start()
+    finally:
+        threading.stack_size(old)
+    return th
+
+
 @dataclass(eq=False)
 class Task:
     number: int
@@ -97,14 +109,7 @@ class Scheduler:
                 self.release_locks(task)
                 self._pass_on(task, waiting=False)
 
-        old = threading.stack_size()
-        threading.stack_size(TASK_STACK)
-        try:
-            th = threading.Thread(target=run, name=f"spel-task-{number}", daemon=True)
-            th.start()
-        finally:
-            threading.stack_size(old)
-        self._threads.append(th)
+        self._threads.append(start_thread(run, f"spel-task-{number}", daemon=True))
         return task
 
     # -- waiting ------------------------------------------------------------------------------------------

@@ -18,6 +18,8 @@ import threading
 from ..console import Console
 from ..errors import SpelError, SpelSyntaxError
 from ..interp import values as V
+from ..interp.builtins import port_value
+from ..interp.commands import set_port
 from ..interp.control import TaskQuit
 from . import protocol as P
 from .protocol import ProtocolError, Request, reply_ok
@@ -167,7 +169,7 @@ class RemoteController:
             log.info("program %s ended", run.function)
 
     def cmd_stop(self, conn, req):
-        if self.run is not None and self.run.running:
+        if self.running:
             if not self.run.stop():
                 raise ProtocolError(P.SYSTEM, "Stop", "the program did not stop")
         return reply_ok("Stop")
@@ -227,71 +229,59 @@ class RemoteController:
     def _bit(self, text, command, high=MAX_BIT):
         return P.parse_int(text, command, low=0, high=high)
 
-    def _get_port(self, table, port, width):
-        return sum(table.get(port * width + i, 0) << i for i in range(width))
+    def _get_bits(self, req, table, width: int) -> str:
+        """$GetIO/$GetMemIO (``width`` 1: the bit) and their Byte/Word forms (a port, in hex)."""
+        n = self._bit(self._one(req), req.command, MAX_BIT // width)
+        if width == 1:
+            return reply_ok(req.command, table.get(n, 0))
+        return reply_ok(req.command, f"{port_value(table, n, width):0{width // 4}X}")
 
-    def _set_port(self, table, port, width, value):
-        for i in range(width):
-            table[port * width + i] = (value >> i) & 1
+    def _set_bits(self, req, table, width: int) -> str:
+        n, val = self._two(req)
+        if width == 1:
+            value = P.parse_int(val, req.command, low=0, high=1)  # the value first: a bad pair answers its code
+            table[self._bit(n, req.command)] = value
+        else:
+            port = self._bit(n, req.command, MAX_BIT // width)
+            set_port(table, port, P.parse_int(val, req.command, low=0, high=(1 << width) - 1, hex_=True), width)
         self._poke()
+        return reply_ok(req.command)
 
     def cmd_getio(self, conn, req):
-        return reply_ok(req.command, self.ctl.inputs.get(self._bit(self._one(req), req.command), 0))
-
-    def cmd_setio(self, conn, req):
-        bit, val = self._two(req)
-        self.ctl.outputs[self._bit(bit, req.command)] = P.parse_int(val, req.command, low=0, high=1)
-        self._poke()
-        return reply_ok(req.command)
+        return self._get_bits(req, self.ctl.inputs, 1)
 
     def cmd_getiobyte(self, conn, req):
-        port = self._bit(self._one(req), req.command, MAX_BIT // 8)
-        return reply_ok(req.command, f"{self._get_port(self.ctl.inputs, port, 8):02X}")
-
-    def cmd_setiobyte(self, conn, req):
-        port, val = self._two(req)
-        self._set_port(self.ctl.outputs, self._bit(port, req.command, MAX_BIT // 8), 8,
-                       P.parse_int(val, req.command, low=0, high=0xFF, hex_=True))
-        return reply_ok(req.command)
+        return self._get_bits(req, self.ctl.inputs, 8)
 
     def cmd_getioword(self, conn, req):
-        port = self._bit(self._one(req), req.command, MAX_BIT // 16)
-        return reply_ok(req.command, f"{self._get_port(self.ctl.inputs, port, 16):04X}")
+        return self._get_bits(req, self.ctl.inputs, 16)
+
+    def cmd_setio(self, conn, req):
+        return self._set_bits(req, self.ctl.outputs, 1)
+
+    def cmd_setiobyte(self, conn, req):
+        return self._set_bits(req, self.ctl.outputs, 8)
 
     def cmd_setioword(self, conn, req):
-        port, val = self._two(req)
-        self._set_port(self.ctl.outputs, self._bit(port, req.command, MAX_BIT // 16), 16,
-                       P.parse_int(val, req.command, low=0, high=0xFFFF, hex_=True))
-        return reply_ok(req.command)
+        return self._set_bits(req, self.ctl.outputs, 16)
 
     def cmd_getmemio(self, conn, req):
-        return reply_ok(req.command, self.ctl.memio.get(self._bit(self._one(req), req.command), 0))
-
-    def cmd_setmemio(self, conn, req):
-        bit, val = self._two(req)
-        self.ctl.memio[self._bit(bit, req.command)] = P.parse_int(val, req.command, low=0, high=1)
-        self._poke()
-        return reply_ok(req.command)
+        return self._get_bits(req, self.ctl.memio, 1)
 
     def cmd_getmemiobyte(self, conn, req):
-        port = self._bit(self._one(req), req.command, MAX_BIT // 8)
-        return reply_ok(req.command, f"{self._get_port(self.ctl.memio, port, 8):02X}")
-
-    def cmd_setmemiobyte(self, conn, req):
-        port, val = self._two(req)
-        self._set_port(self.ctl.memio, self._bit(port, req.command, MAX_BIT // 8), 8,
-                       P.parse_int(val, req.command, low=0, high=0xFF, hex_=True))
-        return reply_ok(req.command)
+        return self._get_bits(req, self.ctl.memio, 8)
 
     def cmd_getmemioword(self, conn, req):
-        port = self._bit(self._one(req), req.command, MAX_BIT // 16)
-        return reply_ok(req.command, f"{self._get_port(self.ctl.memio, port, 16):04X}")
+        return self._get_bits(req, self.ctl.memio, 16)
+
+    def cmd_setmemio(self, conn, req):
+        return self._set_bits(req, self.ctl.memio, 1)
+
+    def cmd_setmemiobyte(self, conn, req):
+        return self._set_bits(req, self.ctl.memio, 8)
 
     def cmd_setmemioword(self, conn, req):
-        port, val = self._two(req)
-        self._set_port(self.ctl.memio, self._bit(port, req.command, MAX_BIT // 16), 16,
-                       P.parse_int(val, req.command, low=0, high=0xFFFF, hex_=True))
-        return reply_ok(req.command)
+        return self._set_bits(req, self.ctl.memio, 16)
 
     # -- variables ------------------------------------------------------------------------------------------
     def _variable(self, ref: str, command: str):

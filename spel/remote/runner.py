@@ -24,7 +24,7 @@ import time
 from ..errors import SpelError
 from ..interp.control import TaskQuit
 from ..interp.interpreter import Interpreter
-from ..interp.scheduler import NEVER
+from ..interp.scheduler import NEVER, start_thread
 
 HEARTBEAT_TASK = 80
 POLL_S = 0.05  # wall-clock granularity of the waits that must notice Stop
@@ -67,7 +67,6 @@ class ProgramRun:
         if base_dir is not None:
             self.interp.base_dir = base_dir
         self.interp.tracer = self
-        self.realtime = realtime
         self.error: SpelError | None = None
         self.done = threading.Event()
         self.stopped = False
@@ -82,14 +81,8 @@ class ProgramRun:
     # -- life cycle -----------------------------------------------------------------------------------------
     def start(self):
         sync_clock(self.interp.sched, self.ctl.tick)
-        self.interp.sched.spawn(HEARTBEAT_TASK, "<heartbeat>", self._heartbeat)
-        old = threading.stack_size()
-        threading.stack_size(256 * 1024 * 1024)
-        try:
-            self._thread = threading.Thread(target=self._main, name="spel-remote-main", daemon=True)
-            self._thread.start()
-        finally:
-            threading.stack_size(old)
+        self.interp.sched.spawn(HEARTBEAT_TASK, "<heartbeat>", self.heart.body)
+        self._thread = start_thread(self._main, "spel-remote-main", daemon=True)
 
     def _main(self):
         try:
@@ -173,10 +166,6 @@ class ProgramRun:
 
     def on_error(self, task, frame, stmt, error):
         pass
-
-    # -- the heartbeat task ---------------------------------------------------------------------------------
-    def _heartbeat(self, me):
-        self.heart.body(me)
 
 
 class Heartbeat:

@@ -179,7 +179,7 @@ def compare(a, b, tol: Tolerances = Tolerances()) -> DiffResult:
                 first_index, first_col = int(bad[0]), name
         res.deviations.append(d)
     line_of = ca.get("line") if "line" in ca else cb.get("line")
-    t_of = ca.get("t") if "t" in ca else None
+    t_of = ca.get("t")
     if first_index is not None:
         d = next(x for x in res.deviations if x.name == first_col)
         res.first = Difference(first_index, float(t_of[first_index]) if t_of is not None else float("nan"),

@@ -32,9 +32,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SpelError, Span
-from .. import trace as _trace
-from ..trace import (AtomicFile, SampleContext, TraceChunk, all_columns, clean, csv_header, csv_rows, format_rows,
-                     row_format)
+from ..trace import (AtomicFile, SampleContext, TraceChunk, all_columns, batches, clean, csv_header, csv_rows,
+                     format_rows)
 from .derived import tcp_speed
 
 FORMATS = ("csv", "npz", "json", "epson")
@@ -55,13 +54,6 @@ def format_for(path, fmt: str | None = None) -> str:
         raise SpelError(3005, f"cannot tell the trace format of {path} from its extension "
                               f"(use .csv, .npz or .json, or --trace-format)")
     return found
-
-
-def _batches(chunk: TraceChunk):
-    step = _trace.FORMAT_BATCH
-    for a in range(0, len(chunk), step):
-        yield TraceChunk(chunk.ticks[a:a + step], chunk.line[a:a + step], chunk.q[a:a + step],
-                         chunk.pose[a:a + step], chunk.context)
 
 
 # -- writers ------------------------------------------------------------------------------------------------
@@ -89,7 +81,6 @@ class JsonSink:
 
     def __init__(self, path, njoints: int, dt: float):
         self.names = all_columns(njoints)
-        self.fmt = row_format(self.names, DECIMALS)
         self.file = AtomicFile(path)
         self.file.write('{"format": "spel-trace", "version": 1, "dt": %s,\n "columns": %s,\n "rows": [\n'
                         % (json.dumps(float(dt)), json.dumps(self.names)))
@@ -97,10 +88,7 @@ class JsonSink:
 
     def write(self, chunks, dt):
         for chunk in chunks:
-            for part in _batches(chunk):
-                m = part.matrix(dt)
-                m[:, 2:] = clean(m[:, 2:], DECIMALS)
-                text = format_rows(m, self.fmt, prefix="[", suffix="],\n")
+            for text in csv_rows(chunk, dt, DECIMALS, prefix="[", suffix="],\n"):
                 if text:
                     self.file.write(("" if self.first else ",\n") + text[:-2])
                     self.first = False
@@ -126,7 +114,7 @@ class EpsonSink:
 
     def write(self, chunks, dt):
         for chunk in chunks:
-            for part in _batches(chunk):
+            for part in batches(chunk):
                 tool = np.full(len(part), part.context.tool)
                 v = tcp_speed(part.pose[:, :3], tool, dt, self.prev)
                 self.prev = (part.pose[-1, :3], part.context.tool)
@@ -156,7 +144,7 @@ class NpzSink:
 
     def write(self, chunks, dt):
         for chunk in chunks:
-            for part in _batches(chunk):
+            for part in batches(chunk):
                 m = np.ascontiguousarray(part.matrix(dt), dtype="<f8")
                 self.raw.write(m.tobytes())
                 self.rows += len(m)
@@ -216,15 +204,20 @@ def open_sink(path, njoints: int, dt: float, fmt: str | None = None):
     return SINKS[format_for(path, fmt)](path, njoints, dt)
 
 
-def write_trace(recorder, path, fmt: str | None = None):
-    """Write an in-memory recorder's samples to ``path`` (atomically)."""
-    sink = open_sink(path, recorder.n, recorder.dt, fmt)
+def write_chunks(path, chunks, njoints: int, dt: float, fmt: str | None = None):
+    """Write ``chunks`` to ``path`` (atomically: nothing is left behind if writing fails)."""
+    sink = open_sink(path, njoints, dt, fmt)
     try:
-        sink.write(recorder.chunks(), recorder.dt)
+        sink.write(chunks, dt)
     except BaseException:
         sink.discard()
         raise
     sink.close()
+
+
+def write_trace(recorder, path, fmt: str | None = None):
+    """Write an in-memory recorder's samples to ``path`` (atomically)."""
+    write_chunks(path, recorder.chunks(), recorder.n, recorder.dt, fmt)
 
 
 def epson_columns(njoints: int) -> list[str]:
@@ -358,12 +351,5 @@ def convert(source, target, fmt: str | None = None) -> int:
     """Rewrite trace ``source`` (any format) as ``target`` (format ``fmt`` or its extension); the sample count."""
     fmt = format_for(target, fmt)
     trace = read_trace(source)
-    chunks, n, dt = chunks_from_trace(trace)
-    sink = open_sink(target, n, dt, fmt)
-    try:
-        sink.write(chunks, dt)
-    except BaseException:
-        sink.discard()
-        raise
-    sink.close()
+    write_chunks(target, *chunks_from_trace(trace), fmt)
     return len(trace)
