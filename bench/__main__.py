@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import io
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -58,14 +57,6 @@ MOTION_CASES = [
 ]
 
 
-def _console(robot, record):
-    from spel.console import Console
-
-    c = Console(robot=robot, record=record)
-    c.execute(SETUP[robot])
-    return c
-
-
 def motion_program(robot: str, pair: str, repeats: int) -> str:
     body = "\n".join("        " + s.strip() for s in pair.split(";"))
     setup = "\n".join("    " + s.strip() for line in SETUP[robot].splitlines() for s in line.split(";"))
@@ -99,29 +90,10 @@ def bench_motion(robot: str, pair: str, repeats: int, trace: bool) -> tuple[floa
 
 
 def bench_parse(lines: int) -> float:
-    try:
-        from bench.parse import measure_parse  # written with the grammar
+    """Lines per second parsing a large generated, realistic program (bench/parse.py), the best of three."""
+    from bench.parse import measure_parse
 
-        return float(measure_parse(lines)["lines_per_s"])
-    except (ImportError, KeyError, TypeError):
-        pass
-    from spel.syntax.parser import parse_text
-
-    body = textwrap.dedent("""\
-        ' pick the next part
-        If count Mod 2 = 0 Then
-            Go P(count) +Z(20) :U(30) /R
-        Else
-            Move Pick -X(5) CP
-        EndIf
-        x = a / b + c * 2 Mod 3
-        Print "part ", count, " done"; count = count + 1
-    """)
-    n_blocks = max(lines // 8, 1)
-    src = "Function main\n" + body * n_blocks + "Fend\n"
-    t0 = time.perf_counter()
-    parse_text(src, "bench.prg")
-    return (n_blocks * 8 + 2) / (time.perf_counter() - t0)
+    return float(measure_parse(lines)["lines_per_second"])
 
 
 def bench_interpreter(n: int) -> float:
