@@ -65,6 +65,12 @@ static int get_rows(PyObject *obj, Buf *b, Py_ssize_t width, const char *name, P
     return 0;
 }
 
+/* Poses (n,4,4) and the output rows (n, width) they give, n read from the output. */
+static int get_poses_rows(PyObject *T, Buf *bt, PyObject *out, Buf *bo, Py_ssize_t width, Py_ssize_t *n) {
+    if (get_rows(out, bo, width, "out", n) < 0) return -1;
+    return get_buf(T, bt, *n * 16, 'd', 0, "T");
+}
+
 static int nargs_ok(Py_ssize_t nargs, Py_ssize_t want, const char *fn) {
     if (nargs != want) {
         PyErr_Format(PyExc_TypeError, "%s() takes %zd arguments (%zd given)", fn, want, nargs);
@@ -101,6 +107,13 @@ static double py_mod(double a, double b) {
 }
 
 static double clamp1(double x) { return x < -1.0 ? -1.0 : (x > 1.0 ? 1.0 : x); }
+
+/* out = A @ B for 3x3 row-major matrices (out may not be A or B) */
+static void mul3(const double *A, const double *B, double *out) {
+    for (int r = 0; r < 3; r++)
+        for (int cc = 0; cc < 3; cc++)
+            out[3 * r + cc] = A[3 * r] * B[cc] + A[3 * r + 1] * B[3 + cc] + A[3 * r + 2] * B[6 + cc];
+}
 
 /* ---- spherical-wrist IK ------------------------------------------------------------------------------ */
 
@@ -232,8 +245,7 @@ static void unwrap_columns(double *q, Py_ssize_t n, int m, const double *q_ref, 
 static PyObject *k_sw_path(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     KERNEL_ENTRY("sw_path", 8, 4);
     Py_ssize_t n;
-    if (get_rows(args[7], &b[3], 6, "out", &n) < 0) goto done;
-    if (get_buf(args[0], &b[0], n * 16, 'd', 0, "F") < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
+    if (get_poses_rows(args[0], &b[0], args[7], &b[3], 6, &n) < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
         get_buf(args[2], &b[2], SW_NCONST, 'd', 0, "c") < 0)
         goto done;
     int hand_r = PyObject_IsTrue(args[3]), elbow_a = PyObject_IsTrue(args[4]), wrist_nf = PyObject_IsTrue(args[5]);
@@ -290,8 +302,7 @@ static double turn_with_flag_one(double angle, long flag, int which, double lo, 
 static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     KERNEL_ENTRY("sw_target", 14, 6);
     Py_ssize_t n;
-    if (get_rows(args[13], &b[5], 6, "out", &n) < 0) goto done;
-    if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
+    if (get_poses_rows(args[0], &b[0], args[13], &b[5], 6, &n) < 0 || get_buf(args[1], &b[1], 6, 'd', 0, "q_ref") < 0 ||
         get_buf(args[2], &b[2], SW_NCONST, 'd', 0, "c") < 0 || get_buf(args[10], &b[3], 6, 'd', 0, "lo") < 0 ||
         get_buf(args[11], &b[4], 6, 'd', 0, "hi") < 0)
         goto done;
@@ -332,8 +343,7 @@ static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t n
 static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     KERNEL_ENTRY("scara", 9, 6);
     Py_ssize_t n;
-    if (get_rows(args[8], &b[5], 4, "out", &n) < 0) goto done;
-    if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0 || get_buf(args[1], &b[1], 4, 'd', 0, "q_ref") < 0 ||
+    if (get_poses_rows(args[0], &b[0], args[8], &b[5], 4, &n) < 0 || get_buf(args[1], &b[1], 4, 'd', 0, "q_ref") < 0 ||
         get_buf(args[2], &b[2], 11, 'd', 0, "c") < 0 || get_buf(args[6], &b[3], 4, 'd', 0, "lo") < 0 ||
         get_buf(args[7], &b[4], 4, 'd', 0, "hi") < 0)
         goto done;
@@ -427,9 +437,7 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
         p1 += R[3] * t[0] + R[4] * t[1] + R[5] * t[2];
         p2 += R[6] * t[0] + R[7] * t[1] + R[8] * t[2];
         if (!(ch->ident & (1LL << i))) {
-            for (int r = 0; r < 3; r++)
-                for (int cc = 0; cc < 3; cc++)
-                    W[3 * r + cc] = R[3 * r] * M[cc] + R[3 * r + 1] * M[3 + cc] + R[3 * r + 2] * M[6 + cc];
+            mul3(R, M, W);
             memcpy(R, W, sizeof R);
         }
         double a0 = ax[0], a1 = ax[1], a2 = ax[2], qi = q[i];
@@ -464,9 +472,7 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
             double G[9] = {c + v * a0 * a0, v * a0 * a1 - sn * a2, v * a0 * a2 + sn * a1,
                            v * a1 * a0 + sn * a2, c + v * a1 * a1, v * a1 * a2 - sn * a0,
                            v * a2 * a0 - sn * a1, v * a2 * a1 + sn * a0, c + v * a2 * a2};
-            for (int r = 0; r < 3; r++)
-                for (int cc = 0; cc < 3; cc++)
-                    W[3 * r + cc] = R[3 * r] * G[cc] + R[3 * r + 1] * G[3 + cc] + R[3 * r + 2] * G[6 + cc];
+            mul3(R, G, W);
             memcpy(R, W, sizeof R);
         }
     }
@@ -474,9 +480,7 @@ static void chain_pose(const Chain *ch, const double *q, double *Rt, double *pt,
     pt[0] = p0 + (R[0] * tt[0] + R[1] * tt[1] + R[2] * tt[2]);
     pt[1] = p1 + (R[3] * tt[0] + R[4] * tt[1] + R[5] * tt[2]);
     pt[2] = p2 + (R[6] * tt[0] + R[7] * tt[1] + R[8] * tt[2]);
-    for (int r = 0; r < 3; r++)
-        for (int cc = 0; cc < 3; cc++)
-            Rt[3 * r + cc] = R[3 * r] * tR[cc] + R[3 * r + 1] * tR[3 + cc] + R[3 * r + 2] * tR[6 + cc];
+    mul3(R, tR, Rt);
     if (!J) return;
     long n = ch->n;
     for (long i = 0; i < n; i++) {
@@ -691,8 +695,7 @@ static PyObject *k_numeric_ik(PyObject *self, PyObject *const *args, Py_ssize_t 
 static PyObject *k_xyzuvw(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     KERNEL_ENTRY("xyzuvw", 3, 2);
     Py_ssize_t n;
-    if (get_rows(args[2], &b[1], 6, "out", &n) < 0) goto done;
-    if (get_buf(args[0], &b[0], n * 16, 'd', 0, "T") < 0) goto done;
+    if (get_poses_rows(args[0], &b[0], args[2], &b[1], 6, &n) < 0) goto done;
     double eps = PyFloat_AsDouble(args[1]);
     if (PyErr_Occurred()) goto done;
     const double *T = D(b[0]);

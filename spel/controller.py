@@ -22,14 +22,13 @@ from .errors import MotionError, SpelRuntimeError
 from .kinematics.frames import inv_pose, pose_from_xyzuvw, xyzuvw_from_pose
 from .kinematics.ik import Config
 from .motion import BLEND_KIND, ECP_COMMANDS, PLANNERS, MotionRequest, Speeds, Target
-from .motion.base import joint_stop, right_mul
+from .motion.base import joint_stop, ptp_dmax, right_mul
 from .points import Point
 from .trace import SampleContext, TraceRecorder
 
 #: Power Low caps (Language Reference: "Speed is limited to 5", "SpeedS is limited to 50"); the Accel and
 #: AccelS caps equal the defaults, which Epson does not publish (ASSUMPTION, docs/semantics.md).
 LOW_POWER_CAPS = Speeds()
-FRAME_NUMBERS = range(0, 16)
 #: Arch n (0-6) default depart/approach distances in mm (reference: 0: 30/30, +10 per step).
 DEFAULT_ARCHES = {n: (30.0 + 10.0 * n, 30.0 + 10.0 * n) for n in range(7)}
 #: Commands whose target is relative: to the local given by the point (B*) or to the current Tool (T*).
@@ -164,7 +163,6 @@ class Controller:
         self._fq = np.zeros((0, robot.n))
         self._fline = np.zeros(0, np.int64)
         self._fmotion = np.zeros(0, np.int64)
-        self._fkind: str | None = None
         #: planned TCP poses of the future samples (CP paths, not blended) and the (Tool, Base) they are in
         self._fpose: np.ndarray | None = None
         self._fpose_frames: tuple | None = None
@@ -186,7 +184,7 @@ class Controller:
     def tcp_pose(self, q=None) -> np.ndarray:
         """TCP pose in base coordinates for joints ``q`` (default: the current ones)."""
         T = right_mul(self.robot.fk(self.q if q is None else q), self.tool_pose)
-        return T if self._base_is_identity() else inv_pose(self.base) @ T
+        return T if self._base_identity else inv_pose(self.base) @ T
 
     @property
     def base(self) -> np.ndarray:
@@ -197,9 +195,6 @@ class Controller:
     def base(self, pose):
         self._base = pose
         self._base_identity = bool(np.array_equal(pose, _IDENTITY))
-
-    def _base_is_identity(self) -> bool:
-        return self._base_identity
 
     def config(self) -> Config:
         return self.robot.solver.config_of(self.q)
@@ -223,11 +218,7 @@ class Controller:
         return self._speeds
 
     def _make_speeds(self) -> Speeds:
-        p = self.params
-        sp = Speeds(p.speed, p.accel, p.decel, p.speeds, p.accels, p.decels, p.speedr, p.accelr, p.decelr,
-                    p.speed_depart, p.speed_approach, p.accel_depart, p.decel_depart, p.accel_approach,
-                    p.decel_approach, p.speeds_depart, p.speeds_approach, p.accels_depart, p.decels_depart,
-                    p.accels_approach, p.decels_approach)
+        sp = Speeds(**vars(self.params))  # the same fields, by name
         return sp if self.power_high else sp.capped(LOW_POWER_CAPS)
 
     def reset_params(self):
@@ -249,61 +240,55 @@ class Controller:
         n = self._check_number(n, 1, "Tool", 2229)
         self.tools[n] = pose_from_xyzuvw(*point.coords)
 
+    def _frame_select(self, table, n, kind, err_range, err_undefined) -> int:
+        """Tool n / ECP n: a number 0-15 whose frame is defined (0 always is: the flange, no ECP)."""
+        n = self._check_number(n, 0, kind, err_range)
+        if n != 0 and n not in table:
+            raise SpelRuntimeError(err_undefined, f"{kind} {n} is not defined")
+        return n
+
+    def _frame_clear(self, table, n, current, kind, err_range, err_zero, err_current):
+        n = self._check_number(n, 0, kind, err_range)
+        if n == 0:
+            raise SpelRuntimeError(err_zero)
+        if n == current:
+            raise SpelRuntimeError(err_current)
+        table.pop(n, None)
+
     def tool_select(self, n):
-        n = self._check_number(n, 0, "Tool", 2229)
-        if n not in self.tools:
-            raise SpelRuntimeError(2230, f"Tool {n} is not defined")
-        self.tool = n
+        self.tool = self._frame_select(self.tools, n, "Tool", 2229, 2230)
 
     def tool_clear(self, n):
-        n = self._check_number(n, 0, "Tool", 2229)
-        if n == 0:
-            raise SpelRuntimeError(2207)
-        if n == self.tool:
-            raise SpelRuntimeError(2206)
-        self.tools.pop(n, None)
+        self._frame_clear(self.tools, n, self.tool, "Tool", 2229, 2207, 2206)
 
     def ecp_set(self, n, point: Point):
         n = self._check_number(n, 1, "ECP", 2231)
         self.ecps[n] = pose_from_xyzuvw(*point.coords)
 
     def ecp_select(self, n):
-        n = self._check_number(n, 0, "ECP", 2231)
-        if n != 0 and n not in self.ecps:
-            raise SpelRuntimeError(2232, f"ECP {n} is not defined")
-        self.ecp = n
+        self.ecp = self._frame_select(self.ecps, n, "ECP", 2231, 2232)
 
     def ecp_clear(self, n):
-        n = self._check_number(n, 0, "ECP", 2231)
-        if n == 0:
-            raise SpelRuntimeError(2208)
-        if n == self.ecp:
-            raise SpelRuntimeError(2209)
-        self.ecps.pop(n, None)
+        self._frame_clear(self.ecps, n, self.ecp, "ECP", 2231, 2208, 2209)
 
     def local_set(self, n, pose: np.ndarray):
-        n = int(n)
-        if n < 1 or n > 15:
-            raise SpelRuntimeError(2223, f"Local number {n} out of range (1-15)")
+        n = self._check_number(n, 1, "Local", 2223)
         self.locals[n] = np.asarray(pose, dtype=np.float64)
 
     def local_clear(self, n):
-        n = int(n)
-        if n == 0:
+        if int(n) == 0:
             raise SpelRuntimeError(2203)
-        if n < 1 or n > 15:
-            raise SpelRuntimeError(2223, f"Local number {n} out of range (1-15)")
-        if n not in self.locals:
-            raise SpelRuntimeError(2222, f"Local {n} is not defined")
-        del self.locals[n]
+        del self.locals[self._local_number(n, 1)]
 
     def local_pose(self, n) -> np.ndarray:
-        n = int(n)
-        if n < 0 or n > 15:
-            raise SpelRuntimeError(2223, f"Local number {n} out of range (0-15)")
+        return self.locals[self._local_number(n, 0)]
+
+    def _local_number(self, n, low) -> int:
+        """A defined Local's number (range 2223, undefined 2222)."""
+        n = self._check_number(n, low, "Local", 2223)
         if n not in self.locals:
             raise SpelRuntimeError(2222, f"Local {n} is not defined")
-        return self.locals[n]
+        return n
 
     def base_set(self, pose: np.ndarray):
         """``Base``: the base frame in the robot's absolute frame. Locals stay relative to the base."""
@@ -318,19 +303,22 @@ class Controller:
         self.arches[n] = (float(depart), float(approach))
 
     # -- points -------------------------------------------------------------------------------------------
-    def point(self, n: int) -> Point:
+    @staticmethod
+    def _point_number(n) -> int:
         n = int(n)
         if n < 0 or n > 999:
             raise SpelRuntimeError(2264, f"point number {n} out of range (0-999)")
+        return n
+
+    def point(self, n: int) -> Point:
+        n = self._point_number(n)
         p = self.points.get(n)
         if p is None:
             raise SpelRuntimeError(7007, f"P{n} is not defined")
         return p
 
     def set_point(self, n: int, p: Point):
-        n = int(n)
-        if n < 0 or n > 999:
-            raise SpelRuntimeError(2264, f"point number {n} out of range (0-999)")
+        n = self._point_number(n)
         old = self.points.get(n)
         self.points[n] = replace(p, label=old.label if old else None)
 
@@ -401,6 +389,10 @@ class Controller:
         if self.trace is not None:
             self.trace.append([0], 0, self.q[None], self._pose_columns(self.q[None]))
 
+    def planned_joints(self) -> np.ndarray:
+        """Where the robot will stand: the end of the motion in progress, else the current joints (a copy)."""
+        return (self._fq[-1] if len(self._fq) else self.q).copy()
+
     @property
     def pending_ticks(self) -> int:
         """Samples of a started motion not yet played (the rest of a motion that handed over early)."""
@@ -424,8 +416,6 @@ class Controller:
         self._fq, self._fline, self._fmotion = self._fq[n:], self._fline[n:], self._fmotion[n:]
         if self._fpose is not None:
             self._fpose = self._fpose[n:]
-        if not len(self._fq):
-            self._fkind = None
 
     def _future_pose_columns(self, q, a: int, b: int):
         """Pose columns of future samples a..b: from the planned TCP poses when the motion has them and the Tool
@@ -447,7 +437,7 @@ class Controller:
             self.tick = to_tick
             self._q_prev = self.q.copy()
 
-    def finish(self, line: int | None = None):
+    def finish(self):
         """Play every remaining sample (the end of a run: a motion that handed over still decelerates)."""
         self._play(len(self._fq))
 
@@ -456,7 +446,7 @@ class Controller:
         """Ticks a new motion has to wait for the one in progress: 0 when it blends (CP-CP, PTP-PTP)."""
         if not len(self._fq):
             return 0
-        return 0 if BLEND_KIND.get(command) == self._fkind else len(self._fq)
+        return 0 if BLEND_KIND.get(command) == BLEND_KIND.get(self.last_run.command, "ptp") else len(self._fq)
 
     def motion(self, command: str, targets: list, *, line: int, now_tick: int, ecp: bool = False,
                rot: bool = False, cp: bool = False, limz: float | None = None, arch: int | None = None,
@@ -487,7 +477,7 @@ class Controller:
             ecp_pose = self.ecps[n]
         self.advance(now_tick, line)
         blend = len(self._fq) > 0
-        q_from = self._fq[-1].copy() if blend else self.q.copy()
+        q_from = self.planned_joints()
         if command in RELATIVE:
             tgts = [self._relative_target(command, p, q_from) for p in targets]
         elif ljm is not None and ljm != 0:
@@ -496,7 +486,7 @@ class Controller:
             tgts = [self.target_of(p) if isinstance(p, Point) else p for p in targets]
         arch_d = None if arch is None or arch == 7 else self.arches[arch]
         req = MotionRequest(command, self.robot, q_from, tgts, self.tool_pose, self.speeds(), self.dt,
-                            ecp=ecp_pose, rot=rot, cp=cp, base=None if self._base_is_identity() else self.base,
+                            ecp=ecp_pose, rot=rot, cp=cp, base=None if self._base_identity else self.base,
                             limz=self.limz if limz is None else float(limz), arch=arch_d,
                             keep_config=command in RELATIVE, **extra)
         traj = planner(req)
@@ -520,7 +510,6 @@ class Controller:
         self._fpose_frames = (self.tool_pose.copy(), self.base.copy()) if keep_poses else None
         self._fline = np.full(n, int(line), np.int64)
         self._fmotion = np.full(n, index, np.int64)
-        self._fkind = BLEND_KIND.get(command, "ptp")
         self.motions.append(MotionRecord(line, command, now_tick, n, traj.length, traj.duration))
         early = cp or self.cp_on or command == "pass"  # Pass: the next statement runs before the last point
         handover = traj.handover if early and traj.error is None else n
@@ -531,7 +520,7 @@ class Controller:
         self.tillon = False
         return run
 
-    def stop_run(self, run: MotionRun, at_tick: int, decel=None):
+    def stop_run(self, run: MotionRun, at_tick: int):
         """Till: decelerate the motion to a stop from the sample at ``at_tick``; the rest is dropped."""
         self.advance(at_tick, run.line)
         k = at_tick - run.start_tick - 1  # index of the sample at at_tick
@@ -544,8 +533,8 @@ class Controller:
         elif k >= 0 and traj.stop is not None and not run.blended:
             tail = traj.stop(k)
         else:
-            dmax = self.robot.amax * self.speeds().decel / 100.0
-            tail = joint_stop(np.vstack([self._q_prev[None], self.q[None]]), 1, self._q_prev, self.dt, dmax)
+            tail = joint_stop(np.vstack([self._q_prev[None], self.q[None]]), 1, self._q_prev, self.dt,
+                              ptp_dmax(self.robot, self.speeds()))
         self._replace_future(run, tail)
 
     def find_latch(self):
@@ -569,8 +558,6 @@ class Controller:
         self._fpose = None
         self._fline = np.full(len(tail), run.line, np.int64)
         self._fmotion = np.full(len(tail), run.index, np.int64)
-        if not len(tail):
-            self._fkind = None
         run.ticks = self.tick - run.start_tick + len(tail)
         run.handover = run.ticks
         run.error = None  # a refusal further along the path is never reached

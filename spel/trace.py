@@ -291,14 +291,6 @@ def write_text_atomic(path, text: str, encoding: str = "utf-8"):
         f.write(text)
 
 
-def write_csv_atomic(path, columns, t, line, q, pose, decimals=6):
-    """Write contract columns from whole arrays (no context columns) atomically."""
-    m = np.column_stack([t, line, clean(np.column_stack([q, pose]), decimals)]) if len(t) else np.zeros((0, 0))
-    with AtomicFile(path) as f:
-        f.write(",".join(columns) + "\n")
-        f.write(format_rows(m, row_format(columns, decimals)))
-
-
 def read_csv(path: str | Path) -> dict[str, np.ndarray]:
     """A CSV trace as {column: array}."""
     with open(path, encoding="ascii") as f:

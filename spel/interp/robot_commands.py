@@ -356,7 +356,7 @@ def _ptran(interp, frame, stmt):
 
 def _target_base(ctl):
     """Joints a relative joint move starts from: the end of the motion in progress, else the current ones."""
-    return (ctl._fq[-1] if ctl.pending_ticks else ctl.q).astype(float).copy()
+    return ctl.planned_joints()
 
 
 @command("homeset")

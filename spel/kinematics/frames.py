@@ -24,24 +24,6 @@ DEG2RAD = math.pi / 180.0
 GIMBAL_EPS = 1e-9
 
 
-def rot_x(a_deg):
-    a = np.radians(a_deg)
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def rot_y(a_deg):
-    a = np.radians(a_deg)
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]])
-
-
-def rot_z(a_deg):
-    a = np.radians(a_deg)
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
-
-
 def rot_from_uvw(u, v, w):
     """Rotation matrix, shape (..., 3, 3), from Epson U/V/W in degrees: R = Rz(U) Ry(V) Rx(W)."""
     u, v, w = (np.radians(np.asarray(a, dtype=np.float64)) for a in (u, v, w))

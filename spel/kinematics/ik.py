@@ -16,14 +16,14 @@ joint range nearest to a reference (the previous sample on a path, the current j
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
 from ..errors import SpelError
 from ..memo import remember
-from .frames import inv_pose, rot_from_axis_angle
+from .frames import rot_from_axis_angle
 from .kernels import (bitmask, numeric_ik, scara, spherical_wrist_constants, spherical_wrist_path,
                       spherical_wrist_target)
 
@@ -617,4 +617,4 @@ def make_solver(robot) -> Solver:
 
 
 __all__ = ["Config", "Solver", "SphericalWristSolver", "ScaraSolver", "NumericSolver", "make_solver",
-           "nearest_turn", "unwrap_path", "inv_pose", "replace"]
+           "nearest_turn", "unwrap_path"]

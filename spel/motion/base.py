@@ -6,7 +6,6 @@ sampled at ``k * dt`` from the motion's start (k = 1..N, N = ceil(T / dt); the l
 """
 from __future__ import annotations
 
-import math
 from dataclasses import astuple, dataclass, field, replace
 
 import numpy as np
@@ -15,7 +14,7 @@ from ..errors import MotionError
 from ..kinematics.frames import inv_pose
 from ..kinematics.ik import Config
 from ..memo import remember
-from .kernels import joint_path_clear, trapezoid_samples
+from .kernels import joint_path_clear, sample_count, trapezoid_samples
 
 #: A joint moving more than this (deg or mm) between two samples is a branch flip at a singularity.
 FLIP_JUMP = 30.0
@@ -143,11 +142,9 @@ class Trajectory:
 
     q: np.ndarray  # (N, n)
     duration: float  # s, of the time law (the samples end at ceil(duration / dt) * dt)
-    kind: str  # "ptp" | "cp"
     decel_start: float = 0.0  # s: when deceleration begins (CP On hands over here)
     length: float = 0.0  # mm of the controlled point's path (CP), or 0
     error: MotionError | None = None
-    path: np.ndarray | None = None  # (N, 3) positions of the controlled point (TCP or ECP-in-part)
     #: (N,) fraction of the motion done at each sample, for ``!D n!`` (Jump: of the span; -1 before it)
     progress: np.ndarray | None = None
     #: (N,) distance (mm) the controlled point has travelled at each sample (arch timing of Jump3)
@@ -176,14 +173,13 @@ class Trajectory:
         n = self.ticks
         if n == 0:
             return 0
-        k = int(math.ceil(self.decel_start / self.dt - 1e-9)) if self.dt > 0 else n
+        k = sample_count(self.decel_start, self.dt) if self.dt > 0 else n
         return max(1, min(n, k))
 
 
 def sample_times(duration: float, dt: float) -> np.ndarray:
     """Sample instants k * dt (k = 1..N) of a motion lasting ``duration``, the last one clamped to ``duration``."""
-    n = int(math.ceil(duration / dt - 1e-9)) if duration > 0 else 0
-    return np.minimum(np.arange(1, n + 1) * dt, duration)
+    return np.minimum(np.arange(1, sample_count(duration, dt) + 1) * dt, duration)
 
 
 def profile_samples(prof, dt: float):
@@ -197,12 +193,17 @@ def profile_samples(prof, dt: float):
 
 
 def _path_limits(robot, dt: float):
-    """(lower, upper, step limit) of the joint path checks: the range with ``robot.out_of_range``'s tolerance,
-    and the most a joint may move in one sample of a CP path; computed once per robot and dt."""
+    """(lower, upper, step limit, speed limit) of the joint path checks: the range with ``robot.out_of_range``'s
+    tolerance, the most a joint may move in one sample of a CP path (the flip or the speed limit, whichever is
+    lower), and the speed limit alone (per sample); computed once per robot and dt."""
     return remember(robot.__dict__.setdefault("_path_limit_cache", {}), (id(robot.range), id(robot.vmax), float(dt)),
-                    lambda: (np.ascontiguousarray(robot.range[:, 0] - 1e-7),
-                             np.ascontiguousarray(robot.range[:, 1] + 1e-7),
-                             np.minimum(FLIP_JUMP, robot.vmax * dt * (1 + 1e-6) + 1e-9)))
+                    lambda: _compute_path_limits(robot, dt))
+
+
+def _compute_path_limits(robot, dt: float):
+    speed = robot.vmax * dt * (1 + 1e-6) + 1e-9
+    return (np.ascontiguousarray(robot.range[:, 0] - 1e-7), np.ascontiguousarray(robot.range[:, 1] + 1e-7),
+            np.minimum(FLIP_JUMP, speed), speed)
 
 
 def check_joint_path(robot, q_start, q, dt, cp: bool):
@@ -216,7 +217,7 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     n = len(q)
     if n == 0:
         return 0, None
-    lo, hi, limit = _path_limits(robot, dt)
+    lo, hi, limit, speed = _path_limits(robot, dt)
     clear = joint_path_clear(q, q_start, lo, hi, limit, cp)  # the common case in one compiled loop, or None
     if clear:
         return n, None
@@ -227,7 +228,8 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
         if (np.abs(np.diff(q, axis=0, prepend=np.asarray(q_start)[None, :])) <= limit).all():
             return n, None
     bad_nan = np.isnan(q).any(axis=1)
-    bad_rng = robot.out_of_range(q).any(axis=1) & ~bad_nan  # NaN compares False: no nan_to_num needed
+    outside = (q < lo) | (q > hi)  # = robot.out_of_range(q); NaN compares False: no nan_to_num needed
+    bad_rng = outside.any(axis=1) & ~bad_nan
     prev = np.vstack([q_start[None, :], q[:-1]])
     step = np.abs(q - prev)
     bad_flip = np.zeros(n, bool)
@@ -235,7 +237,7 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     if cp:
         with np.errstate(invalid="ignore"):
             bad_flip = (step > FLIP_JUMP).any(axis=1)
-            bad_speed = (step > robot.vmax * dt * (1 + 1e-6) + 1e-9).any(axis=1)
+            bad_speed = (step > speed).any(axis=1)
     bad = bad_nan | bad_rng | bad_flip | bad_speed
     if not bad.any():
         return n, None
@@ -244,7 +246,7 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
         return k, MotionError(4010, "Target cannot be reached: no inverse kinematics solution on the path"
                               if cp else "Target cannot be reached: no inverse kinematics solution")
     if bad_rng[k] and not bad_flip[k]:
-        j = int(np.argmax(robot.out_of_range(q[k])))
+        j = int(np.argmax(outside[k]))
         lo, hi = robot.range[j]
         return k, MotionError(4001, f"J{j + 1} would be {q[k, j]:.3f}, outside its range {lo:g} to {hi:g}")
     j = int(np.argmax(step[k]))
@@ -260,10 +262,10 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
 def finish(traj_q, q_start, robot, dt, cp, **kw) -> Trajectory:
     """Check a joint path and cut it at the first refusal (the per-sample arrays are cut alike)."""
     k, err = check_joint_path(robot, q_start, traj_q, dt, cp)
-    for key in ("path", "progress", "travel", "tcp"):
+    for key in ("progress", "travel", "tcp"):
         if kw.get(key) is not None:
             kw[key] = kw[key][:k]
-    return Trajectory(q=traj_q[:k], error=err, kind="cp" if cp else "ptp", q_start=np.asarray(q_start), dt=dt, **kw)
+    return Trajectory(q=traj_q[:k], error=err, q_start=np.asarray(q_start), dt=dt, **kw)
 
 
 def decel_distances(prof, t_k: float, dt: float) -> np.ndarray:
@@ -279,6 +281,16 @@ def decel_distances(prof, t_k: float, dt: float) -> np.ndarray:
     return np.minimum(x, prof.distance)
 
 
+def ptp_dmax(robot, speeds) -> np.ndarray:
+    """Each joint's deceleration limit under ``Accel``'s deceleration (% of its maximum), for a stop."""
+    return robot.amax * speeds.decel / 100.0
+
+
+def joint_stopper(q, q_start, robot, speeds, dt: float):
+    """``Trajectory.stop`` of a joint path q (N, n) after ``q_start``: :func:`joint_stop` at :func:`ptp_dmax`."""
+    return lambda k: joint_stop(q, k, q_start, dt, ptp_dmax(robot, speeds))
+
+
 def joint_stop(q, k: int, q_start, dt: float, dmax) -> np.ndarray:
     """Samples of a stop that begins after sample k of a joint path: each joint keeps its direction and
     decelerates linearly, all reaching zero speed together within the deceleration limits ``dmax``."""
@@ -290,19 +302,3 @@ def joint_stop(q, k: int, q_start, dt: float, dmax) -> np.ndarray:
         return np.zeros((0, q.shape[1]))
     tau = sample_times(T, dt)
     return q[k] + np.outer(tau - tau * tau / (2.0 * T), v)
-
-
-def time_at(prof, x: float) -> float:
-    """Time at which a trapezoid profile has covered distance ``x`` (clamped to [0, duration])."""
-    x = min(max(float(x), 0.0), prof.distance)
-    if prof.distance == 0 or x <= 0:
-        return 0.0
-    vp, ta, tc = prof.peak, prof.t_acc, prof.t_cruise
-    xa = 0.5 * prof.a * ta * ta
-    xc = xa + vp * tc
-    if x <= xa:
-        return math.sqrt(2.0 * x / prof.a)
-    if x <= xc:
-        return ta + (x - xa) / vp
-    rem = max(prof.distance - x, 0.0)
-    return prof.duration - math.sqrt(2.0 * rem / prof.d)

@@ -102,23 +102,22 @@ def plan_cp_path(req: MotionRequest, path, orient, angle: float) -> Trajectory:
     total = prof.distance
 
     def joints_at(s, q_ref, last_is_target):
-        p = path.at(s)
-        tcp, flange = _poses(req, p, s, orient, end if last_is_target else None)
+        tcp, flange = _poses(req, path.at(s), s, orient, end if last_is_target else None)
         q, _ = req.robot.solver.solve(flange, q_ref, None, path=True)
-        return q, p, tcp
+        return q, tcp
 
     t, x = profile_samples(prof, req.dt)
     s = x / total if total > 0 else np.ones_like(t)
     if len(s):
         s[-1] = 1.0
-    q, p, tcp = joints_at(s, req.q0, True)
+    q, tcp = joints_at(s, req.q0, True)
 
     def stop(k):
         x = decel_distances(prof, float(t[k]), req.dt)
         if len(x) == 0 or total <= 0:
             return np.zeros((0, req.robot.n))
-        qs, _, _ = joints_at(x / total, q[k], False)
+        qs, _ = joints_at(x / total, q[k], False)
         return qs
 
     return finish(q, req.q0, req.robot, req.dt, cp=True, duration=prof.duration, decel_start=prof.decel_start,
-                  length=length, path=p, progress=s.copy(), travel=s * length, stop=stop, tcp=tcp)
+                  length=length, progress=s.copy(), travel=s * length, stop=stop, tcp=tcp)

@@ -17,7 +17,7 @@ from dataclasses import replace
 import numpy as np
 
 from ..errors import MotionError
-from .base import MotionRequest, Target, Trajectory, joint_stop
+from .base import MotionRequest, Target, Trajectory, joint_stopper
 from .cartesian import plan_cartesian
 from .ptp import plan_joint_move, plan_ptp, target_joints
 
@@ -44,8 +44,7 @@ def _first_at(travel, x) -> int:
     return int(hit[0]) + 1 if len(hit) else len(travel)
 
 
-def compose(req: MotionRequest, depart: Trajectory, span: Trajectory, approach: Trajectory | None,
-            kind: str) -> Trajectory:
+def compose(req: MotionRequest, depart: Trajectory, span: Trajectory, approach: Trajectory | None) -> Trajectory:
     """Depart, span, approach as one motion, gate or arch (``req.arch``). ``progress`` is the span's fraction
     (-1 before it), for ``!D n!``; ``sense_index`` is the first sample of the approach."""
     dt = req.dt
@@ -85,14 +84,9 @@ def compose(req: MotionRequest, depart: Trajectory, span: Trajectory, approach: 
         sense_index = offsets[2]
         sense_alt = superpose(req.q0, segs[:2], offsets[:2])
     decel_start = (last_o * dt + last.decel_start) if last.ticks else N * dt
-    dmax = req.robot.amax * req.speeds.decel / 100.0
     q_start = req.q0.copy()
-
-    def stop(k):
-        return joint_stop(q, k, q_start, dt, dmax)
-
-    return Trajectory(q=q, duration=N * dt, kind=kind, decel_start=decel_start,
-                      length=sum(s.length for s in segs), error=error, progress=progress, stop=stop,
+    return Trajectory(q=q, duration=N * dt, decel_start=decel_start, length=sum(s.length for s in segs),
+                      error=error, progress=progress, stop=joint_stopper(q, q_start, req.robot, req.speeds, dt),
                       sense_index=sense_index, sense_alt=sense_alt, q_start=q_start, dt=dt)
 
 
@@ -131,10 +125,11 @@ def plan_jump(req: MotionRequest) -> Trajectory:
     up = plan_joint_move(_sub(req, q0, None, speeds=req.speeds.depart()), q_up)
     span = plan_joint_move(_sub(req, q_up, None), q_over)
     down = plan_joint_move(_sub(req, q_over, None, speeds=req.speeds.approach()), q1)
-    for s, a, b in ((up, q0, q_up), (down, q_over, q1)):
-        if s.travel is not None:  # vertical moves: travel is the Z distance
-            s.travel = s.progress * abs(float(req.tcp_from_joints(b)[2, 3] - req.tcp_from_joints(a)[2, 3]))
-    return compose(req, up, span, down, "ptp")
+    z_up, z_over = float(req.tcp_from_joints(q_up)[2, 3]), float(req.tcp_from_joints(q_over)[2, 3])
+    for s, dz in ((up, z_up - z0), (down, z1 - z_over)):  # vertical moves: travel is the Z distance
+        if s.travel is not None:
+            s.travel = s.progress * abs(dz)
+    return compose(req, up, span, down)
 
 
 def plan_jump3(req: MotionRequest) -> Trajectory:
@@ -146,7 +141,7 @@ def plan_jump3(req: MotionRequest) -> Trajectory:
     dep = plan_cartesian(_sub(req, req.q0, d, speeds=req.speeds.depart(), **line))
     qd = dep.q[-1] if dep.ticks else req.q0
     if dep.error is not None:
-        return compose(req, dep, _empty(req, qd), None, "cp")
+        return compose(req, dep, _empty(req, qd), None)
     if cp:
         span = plan_cartesian(_sub(req, qd, a, **line))
     else:
@@ -154,13 +149,13 @@ def plan_jump3(req: MotionRequest) -> Trajectory:
         span.travel = None
     qa = span.q[-1] if span.ticks else qd
     if span.error is not None:
-        return compose(req, dep, span, None, "cp")
+        return compose(req, dep, span, None)
     app = plan_cartesian(_sub(req, qa, p, speeds=req.speeds.approach(), **line))
-    return compose(req, dep, span, app, "cp")
+    return compose(req, dep, span, app)
 
 
 def _empty(req, q) -> Trajectory:
-    return Trajectory(q=np.zeros((0, req.robot.n)), duration=0.0, kind="ptp", q_start=np.asarray(q), dt=req.dt)
+    return Trajectory(q=np.zeros((0, req.robot.n)), duration=0.0, q_start=np.asarray(q), dt=req.dt)
 
 
 def plan_pass(req: MotionRequest) -> Trajectory:
@@ -174,20 +169,19 @@ def plan_pass(req: MotionRequest) -> Trajectory:
         offsets.append(o)
         if s.error is not None:
             break
-        o += s.handover if s.ticks else 0
+        o += s.handover  # (0 for a motion of no samples)
         q = s.q[-1] if s.ticks else q
     error = next((s.error for s in segs if s.error is not None), None)
     qs = superpose(req.q0, segs, offsets)
     if error is not None:
         qs = qs[:offsets[-1] + segs[-1].ticks]
     N = len(qs)
-    dmax = req.robot.amax * req.speeds.decel / 100.0
     q_start = req.q0.copy()
     last = segs[-1]
-    return Trajectory(q=qs, duration=N * req.dt, kind="ptp",
+    return Trajectory(q=qs, duration=N * req.dt,
                       decel_start=offsets[-1] * req.dt + last.decel_start, length=sum(s.length for s in segs),
                       error=error, progress=np.linspace(0, 1, N + 1)[1:] if N else None,
-                      stop=lambda k: joint_stop(qs, k, q_start, req.dt, dmax), q_start=q_start, dt=req.dt,
+                      stop=joint_stopper(qs, q_start, req.robot, req.speeds, req.dt), q_start=q_start, dt=req.dt,
                       marks=[o + s.handover for o, s in zip(offsets, segs) if s.error is None])
 
 

@@ -15,6 +15,11 @@ from .. import native
 _I4 = np.eye(4)
 
 
+def sample_count(duration: float, dt: float) -> int:
+    """Samples k dt (k = 1..n) of a motion lasting ``duration``: n = ceil(duration / dt), 0 for no duration."""
+    return int(math.ceil(duration / dt - 1e-9)) if duration > 0 else 0
+
+
 def trapezoid_samples(prof, dt: float):
     """(t, x): the sample instants k dt (k = 1..n, the last clamped to the duration) of a motion on the
     trapezoid ``prof`` and the distance covered at each. None when the kernels are off."""
@@ -22,7 +27,7 @@ def trapezoid_samples(prof, dt: float):
     if k is None:
         return None
     duration = prof.duration
-    n = int(math.ceil(duration / dt - 1e-9)) if duration > 0 else 0
+    n = sample_count(duration, dt)
     t, x = np.empty(n), np.empty(n)
     k.trapezoid(float(dt), float(duration), float(prof.distance), float(prof.peak), float(prof.t_acc),
                 float(prof.t_cruise), float(prof.a), float(prof.d), t, x)

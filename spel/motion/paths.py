@@ -74,9 +74,6 @@ class CirclePath:
         th = np.asarray(s, dtype=np.float64)[:, None] * self.angle
         return self.center + self.radius * (np.cos(th) * self.e1 + np.sin(th) * self.e2)
 
-    def fraction_of(self, p) -> float:
-        return _angle(np.asarray(p) - self.center, self.e1, self.e2) / self.angle
-
 
 def _sub(a, b):
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])

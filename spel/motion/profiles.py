@@ -2,7 +2,7 @@
 
 ``Trapezoid(distance, v, a, d)`` moves ``distance`` (any unit) with peak speed ``v``, acceleration ``a`` and
 deceleration ``d`` (units per s, per s^2). When the distance is too short to reach ``v`` the profile is a
-triangle with the highest reachable peak. ``pos/vel/acc(t)`` are vectorised and clamp outside [0, T].
+triangle with the highest reachable peak. ``pos/vel(t)`` are vectorised and clamp outside [0, T].
 """
 from __future__ import annotations
 
@@ -53,12 +53,6 @@ class Trapezoid:
         vp, ta, t2, T = self.peak, self.t_acc, self.t_acc + self.t_cruise, self.duration
         v = np.where(t < ta, self.a * t, np.where(t < t2, vp, vp - self.d * (t - t2)))
         return np.where((t < 0) | (t > T), 0.0, np.maximum(v, 0.0))
-
-    def acc(self, t):
-        t = np.asarray(t, dtype=np.float64)
-        ta, t2, T = self.t_acc, self.t_acc + self.t_cruise, self.duration
-        a = np.where(t < ta, self.a, np.where(t < t2, 0.0, -self.d))
-        return np.where((t < 0) | (t > T), 0.0, a)
 
 
 def normalised_ptp(delta, vmax, amax, dmax) -> Trapezoid:

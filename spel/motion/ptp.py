@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ..errors import MotionError
-from .base import MotionRequest, Trajectory, check_joint_path, finish, joint_stop, profile_samples
+from .base import MotionRequest, Trajectory, check_joint_path, finish, joint_stopper, profile_samples
 from .kernels import ptp_samples
 from .profiles import normalised_ptp
 
@@ -40,13 +40,9 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
     p1 = req.tcp_from_joints(q1)[:3, 3]
     dx, dy, dz = (p1 - p0).tolist()
     chord = math.sqrt(dx * dx + dy * dy + dz * dz)
-    q_start = req.q0.copy()
-
-    def stop(k_idx):
-        return joint_stop(q, k_idx, q_start, req.dt, r.amax * sp.decel / 100.0)
-
     return finish(q, req.q0, r, req.dt, cp=False, duration=prof.duration, decel_start=prof.decel_start,
-                  progress=s.copy(), travel=s * chord, stop=stop, length=chord)
+                  progress=s.copy(), travel=s * chord, stop=joint_stopper(q, req.q0.copy(), r, sp, req.dt),
+                  length=chord)
 
 
 def _interpolate(s, q0, q1, delta):
