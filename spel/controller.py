@@ -340,6 +340,14 @@ class Controller:
             return Target(joints=np.asarray(p.joints, dtype=np.float64))
         return Target(pose=self.pose_in_base(p), config=p.config)
 
+    def joints_of(self, p: Point) -> np.ndarray:
+        """The joints a Go to point ``p`` would end at from here (PAgl): its IK in the Tool and Base in force."""
+        from .motion.ptp import target_joints
+
+        req = MotionRequest("go", self.robot, self.q.copy(), [], self.tool_pose, self.speeds(), self.dt,
+                            base=None if self._base_identity else self.base)
+        return target_joints(req, self.target_of(p))
+
     def _relative_target(self, command: str, p: Point, q_from) -> Target:
         """BGo/BMove: the point's coordinates added to the current position seen in its local; TGo/TMove: the
         point as a displacement in the current Tool frame. The current configuration is kept."""

@@ -141,3 +141,16 @@ def test_at_local_converts_into_the_local_frame():
     # -90 deg about Z that is (20, -50, 5), and U 0 becomes -90
     assert lines("Local 1, XY(100, 0, 0, 90, 0, 0)\nP1 = XY(150, 20, 5, 0, 0, 0) @1\nPrint P1") == \
         ["XY(20.000, -50.000, 5.000, -90.000, 0.000, 0.000) /1"]
+
+
+def test_pagl_honours_the_base_as_go_does():
+    """GX8 (a1 = 200, a2 = 250 mm) with Base 100 mm along X: P1 = XY(300, 0, ...) is 400 mm from J1, so by the
+    law of cosines J2 = -acos((400^2 - 200^2 - 250^2) / (2 200 250)) = -54.9004 (/R), and J1 =
+    -atan2(250 sin J2, 200 + 250 cos J2) = 30.7535; PAgl gives the joints Go then reaches."""
+    src = ("Function main\n Motor On\n Base XY(100, 0, 0, 0)\n P1 = XY(300, 0, -20, 0) /R\n"
+           " Print PAgl(P1, 1), \" \", PAgl(P1, 2)\n Go P1\n Print Agl(1), \" \", Agl(2)\nFend\n")
+    out, _, _ = run_source(src, robot="gx8")
+    before, after = out.splitlines()
+    j1, j2 = (float(v) for v in before.split())
+    assert j2 == pytest.approx(-54.9004, abs=1e-4) and j1 == pytest.approx(30.7535, abs=1e-4)
+    assert [float(v) for v in after.split()] == pytest.approx([j1, j2], abs=1e-9)

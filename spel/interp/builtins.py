@@ -468,12 +468,7 @@ def _pagl(interp, p, j):
         raise SpelRuntimeError(2252, f"Type mismatch: PAgl needs a point, got {V.type_name(p)}")
     if p.joints is not None:
         return float(p.joints[j - 1])
-    from ..motion.ptp import target_joints
-    from ..motion.base import MotionRequest
-
-    req = MotionRequest("go", interp.ctl.robot, interp.ctl.q.copy(), [], interp.ctl.tool_pose, interp.ctl.speeds(),
-                        interp.dt)
-    return float(target_joints(req, interp.ctl.target_of(p))[j - 1])
+    return float(interp.ctl.joints_of(p)[j - 1])
 
 
 @raw_fn("pdef")
