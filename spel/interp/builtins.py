@@ -7,7 +7,6 @@ Angles are in degrees unless a function's name says radians (``DegToRad``/``RadT
 from __future__ import annotations
 
 import math
-import time as _time
 from dataclasses import replace
 
 from ..errors import SpelRuntimeError
@@ -62,10 +61,6 @@ def num(v, what="argument"):
 
 
 # ---- math ----------------------------------------------------------------------------------------------------
-def _real_or_double(x, like):
-    return V.to_real(x) if isinstance(like, V.Real) else float(x)
-
-
 @values_fn("sin", n=(1, 1))
 def _sin(interp, x):
     return math.sin(num(x))
@@ -410,32 +405,12 @@ def _xy(interp, *coords):
     return Point.xy([num(c) for c in coords])
 
 
-@values_fn("ja", n=(1, 9))
-def _ja(interp, *joints):
-    n = interp.ctl.robot.n
-    vals = [float(num(j)) for j in joints]
-    if len(vals) != n:
-        raise SpelRuntimeError(2264, f"JA needs {n} joint values for this robot, got {len(vals)}")
-    q = __import__("numpy").array(vals)
-    T = interp.ctl.tcp_pose(q)
-    cfg = interp.ctl.robot.solver.config_of(q)
-    return Point(tuple(float(c) for c in xyzuvw_from_pose(T)), 0, cfg, tuple(vals))
-
-
 @values_fn("p", n=(1, 1))
 def _p(interp, k):
     if isinstance(k, tuple) and k and k[0] == "pair":
         raise SpelRuntimeError(2252, "Type mismatch: a range of points P(i:j) is a list of points, allowed in "
                                      "Curve, not a single point")
     return interp.ctl.point(int(num(k)))
-
-
-@values_fn("here", n=(0, 0))
-def _here(interp):
-    return interp.ctl.here()
-
-
-FUNCTIONS["curpos"] = FUNCTIONS["realpos"] = FUNCTIONS["here"]
 
 
 def _axis_getter(axis):
@@ -449,14 +424,6 @@ def _axis_getter(axis):
 
 for _a in AXES:
     values_fn(f"c{_a}", n=(1, 1))(_axis_getter(_a))
-
-
-@values_fn("agl", n=(1, 1))
-def _agl(interp, j):
-    j = int(num(j))
-    if not 1 <= j <= interp.ctl.robot.n:
-        raise SpelRuntimeError(2265)
-    return float(interp.ctl.q[j - 1])
 
 
 @values_fn("pagl", n=(2, 2))
@@ -513,20 +480,20 @@ def _ecpdef(interp, k):
     return int(num(k)) in interp.ctl.ecps
 
 
-@values_fn("tlset", n=(1, 1))
-def _tlset_fn(interp, k):
-    k = int(num(k))
-    if k not in interp.ctl.tools:
-        raise SpelRuntimeError(2230, f"Tool {k} is not defined")
-    return Point(tuple(float(c) for c in xyzuvw_from_pose(interp.ctl.tools[k])))
+def _frame_getter(table_name, what, error):
+    """``TLSet(k)`` / ``ECPSet(k)``: tool or ECP k as a point."""
+    def get(interp, k):
+        k = int(num(k))
+        table = getattr(interp.ctl, table_name)
+        if k not in table:
+            raise SpelRuntimeError(error, f"{what} {k} is not defined")
+        return Point(tuple(float(c) for c in xyzuvw_from_pose(table[k])))
+
+    return get
 
 
-@values_fn("ecpset", n=(1, 1))
-def _ecpset_fn(interp, k):
-    k = int(num(k))
-    if k not in interp.ctl.ecps:
-        raise SpelRuntimeError(2232, f"ECP {k} is not defined")
-    return Point(tuple(float(c) for c in xyzuvw_from_pose(interp.ctl.ecps[k])))
+values_fn("tlset", n=(1, 1))(_frame_getter("tools", "Tool", 2230))
+values_fn("ecpset", n=(1, 1))(_frame_getter("ecps", "ECP", 2232))
 
 
 @values_fn("motor", n=(0, 0))

@@ -6,7 +6,6 @@ error 3006 ("not emulated").
 """
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from ..errors import SpelRuntimeError
@@ -72,7 +71,7 @@ def _clearpoints(interp, frame, stmt):
 
 
 def _resolve_file(interp, name: str) -> Path:
-    base = Path(getattr(interp, "base_dir", ".") or ".")
+    base = Path(interp.base_dir or ".")
     from ..syntax.preprocess import find_file_nocase
 
     found = find_file_nocase(base, name)
@@ -137,22 +136,18 @@ def set_port(table, port, value, width):
         table[port * width + i] = (value >> i) & 1
 
 
-@command("out")
-def _out(interp, frame, stmt):
-    port, value = _values(interp, frame, stmt, 2, 2)
-    set_port(interp.ctl.outputs, int(_num(port)), int(_num(value)), 8)
+def _port_setter(table_name, width):
+    def handler(interp, frame, stmt):
+        port, value = _values(interp, frame, stmt, 2, 2)
+        set_port(getattr(interp.ctl, table_name), int(_num(port)), int(_num(value)), width)
+
+    return handler
 
 
-@command("outw")
-def _outw(interp, frame, stmt):
-    port, value = _values(interp, frame, stmt, 2, 2)
-    set_port(interp.ctl.outputs, int(_num(port)), int(_num(value)), 16)
-
-
-@command("memout")
-def _memout(interp, frame, stmt):
-    port, value = _values(interp, frame, stmt, 2, 2)
-    set_port(interp.ctl.memio, int(_num(port)), int(_num(value)), 8)
+# Out/OutW set a byte or word of outputs, MemOut a byte of memory I/O, SetIn/SetInW a byte or word of inputs
+for _name, _table, _width in (("out", "outputs", 8), ("outw", "outputs", 16), ("memout", "memio", 8),
+                              ("setin", "inputs", 8), ("setinw", "inputs", 16)):
+    command(_name)(_port_setter(_table, _width))
 
 
 @command("tmreset")
@@ -164,8 +159,9 @@ def _tmreset(interp, frame, stmt):
 # ---- statements with their own AST node, implemented here -------------------------------------------------
 def wait_statement(interp, frame, stmt: A.Wait):
     args = stmt.args
-    if len(args) == 1 and _is_time(interp, args[0], frame):
-        t = _num(interp.eval(args[0], frame))
+    is_time, t = _is_time(interp, args[0], frame) if len(args) == 1 else (False, None)
+    if is_time:
+        t = _num(t)
         if not 0 <= t <= 2147483:
             raise SpelRuntimeError(2266, f"Wait {t:g}: time out of range (0-2147483 s)")
         interp.sched.sleep(int(round(t / interp.dt)))
@@ -176,7 +172,7 @@ def wait_statement(interp, frame, stmt: A.Wait):
     timeout = NEVER
     if len(args) > 1:
         timeout = int(round(_num(interp.eval(args[1], frame)) / interp.dt))
-    elif getattr(interp, "tmout", 0) > 0:  # TMOut t: a plain Wait cond fails with 2280 after t seconds
+    elif interp.tmout > 0:  # TMOut t: a plain Wait cond fails with 2280 after t seconds
         timeout = int(round(interp.tmout / interp.dt))
     ok = interp.sched.wait_until(lambda: V.truth(interp.eval(cond, frame)), timeout)
     interp.task.timed_out = not ok
@@ -204,18 +200,18 @@ def _cls(interp, frame, stmt):
 _IO_CONDITIONS = {"sw", "in", "inw", "oport", "out", "memsw", "memin", "motor", "athome"}
 
 
-def _is_time(interp, expr, frame) -> bool:
+def _is_time(interp, expr, frame) -> tuple[bool, object]:
     """``Wait 0.5`` waits a time; ``Wait Sw(1) = On`` (a comparison, a Boolean, or an I/O function such as
-    ``Wait MemSw(1)``) waits for a condition."""
+    ``Wait MemSw(1)``) waits for a condition. Returns (True, the time's value) or (False, None)."""
     if isinstance(expr, A.BinOp) and expr.op in ("=", "<>", "><", "<", ">", "<=", ">=", "and", "or", "xor",
                                                  "mask"):
-        return False
+        return False, None
     if isinstance(expr, A.UnOp) and expr.op == "not":
-        return False
+        return False, None
     if isinstance(expr, A.Call) and expr.key in _IO_CONDITIONS:
-        return False
+        return False, None
     v = interp.eval(expr, frame)
-    return not isinstance(v, bool)
+    return not isinstance(v, bool), v
 
 
 def xqt_statement(interp, frame, stmt: A.Xqt):
@@ -252,7 +248,7 @@ def spawn_function(interp, number, fn, values, span):
 
 def port_write(interp, port, text):
     n = _port_number(port)
-    f = _files(interp).get(n)
+    f = interp.files.get(n)
     if f is None:
         raise SpelRuntimeError(2264, f"port #{n} is not open (WOpen/AOpen \"file\" As #{n} first)")
     f.write(text)
@@ -424,7 +420,7 @@ def _open(mode):
         if not isinstance(name, str):
             raise SpelRuntimeError(2252, f"{stmt.name} needs a file name")
         n = _port_number(interp.eval(stmt.as_arg, frame))
-        files = _files(interp)
+        files = interp.files
         if n in files:
             raise SpelRuntimeError(2264, f"file number #{n} is already open")
         path = _resolve_file(interp, name)
@@ -441,40 +437,34 @@ for _name, _mode in (("wopen", "w"), ("ropen", "r"), ("aopen", "a"), ("uopen", "
     COMMANDS[_name] = _open(_mode)
 
 
-def _files(interp) -> dict:
-    files = getattr(interp, "files", None)
-    if files is None:
-        files = interp.files = {}
-    return files
-
-
 @command("close")
 def _close(interp, frame, stmt):
     if len(stmt.args) != 1 or stmt.args[0] is None:
         raise SpelRuntimeError(2264, "Close #n")
     n = _port_number(interp.eval(stmt.args[0], frame))
-    f = _files(interp).pop(n, None)
+    f = interp.files.pop(n, None)
     if f is None:
         raise SpelRuntimeError(2264, f"file #{n} is not open")
     f.close()
 
 
 def close_all_files(interp):
-    for f in _files(interp).values():
+    for f in interp.files.values():
         try:
             f.close()
         except OSError:
             pass
-    _files(interp).clear()
+    interp.files.clear()
 
 
 def port_read_line(interp, port) -> str:
-    f = _files(interp).get(_port_number(port))
+    n = _port_number(port)
+    f = interp.files.get(n)
     if f is None:
-        raise SpelRuntimeError(2264, f"port #{_port_number(port)} is not open")
+        raise SpelRuntimeError(2264, f"port #{n} is not open")
     line = f.readline()
     if line == "":
-        raise SpelRuntimeError(2264, f"Input #{_port_number(port)}: end of file")
+        raise SpelRuntimeError(2264, f"Input #{n}: end of file")
     return line.rstrip("\r\n")
 
 
@@ -496,17 +486,14 @@ def _pallet(interp, frame, stmt):
     rows = int(_num(interp.eval(args[-1], frame), "rows"))
     if cols < 1 or rows < 1 or cols * rows >= 32767:
         raise SpelRuntimeError(2264, f"Pallet {n}: {cols} x {rows} is not a valid grid")
-    pallets = getattr(interp, "pallets", None)
-    if pallets is None:
-        pallets = interp.pallets = {}
-    pallets[n] = (corners, cols, rows, outside)
+    interp.pallets[n] = (corners, cols, rows, outside)
 
 
 def pallet_point(interp, n: int, col: int, row: int | None = None) -> Point:
     """Point ``i`` (``row`` None: numbered from 1 along Pi->Pj, then the next row) or (col, row) of pallet n."""
     if not 0 <= n <= 15:
         raise SpelRuntimeError(2237, f"Pallet number {n} out of range (0-15)")
-    pal = getattr(interp, "pallets", {}).get(n)
+    pal = interp.pallets.get(n)
     if pal is None:
         raise SpelRuntimeError(2238, f"Pallet {n} is not defined")
     corners, cols, rows, outside = pal
@@ -554,18 +541,6 @@ def _setsw(interp, frame, stmt):
     interp.ctl.inputs[V.bit_number(bit)] = 1 if _onoff(value, "SetSw") else 0
 
 
-@command("setin")
-def _setin(interp, frame, stmt):
-    port, value = _values(interp, frame, stmt, 2, 2)
-    set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFF, 8)
-
-
-@command("setinw")
-def _setinw(interp, frame, stmt):
-    port, value = _values(interp, frame, stmt, 2, 2)
-    set_port(interp.ctl.inputs, int(_num(port)), int(_num(value)) & 0xFFFF, 16)
-
-
 # ---- vision: a documented stub with configurable results -----------------------------------------------------
 def _vision_key(expr, what) -> str:
     if isinstance(expr, A.Dotted):
@@ -576,7 +551,7 @@ def _vision_key(expr, what) -> str:
 
 
 def _vision(interp, stmt):
-    results = getattr(interp, "vision", None)
+    results = interp.vision
     if not results:
         raise SpelRuntimeError(3006, f"{stmt.name}: vision is not emulated (no vision results configured)")
     return results

@@ -24,6 +24,10 @@ from . import values as V
 from .control import (ControlFlow, ExitDo, ExitFor, ExitFunction, GotoSignal, ResumeSignal, ReturnSignal,
                       TaskQuit)
 from . import motion_stmt
+from . import robot_commands  # noqa: F401 - registers the robot commands and functions
+from .builtins import CONSTANTS, FUNCTIONS, assign_call
+from .commands import (COMMANDS, close_all_files, input_statement, port_write, spawn_function, wait_statement,
+                       xqt_statement)
 from .limits import array_bound, check_array_size
 from .program import Program, walk_lists, walk_stmts
 from .scheduler import NEVER, Scheduler, Task, start_thread
@@ -122,7 +126,7 @@ class Interpreter:
         self.globals: dict[str, object] = {}
         self.module_vars: dict[str, dict[str, object]] = {}
         self.errors: dict[int, TaskErrorState] = {}
-        self._label_cache: dict[int, dict[str, int]] = {}
+        self._label_cache: dict[int, tuple[list, dict[str, int]]] = {}
         self._label_loc: dict[str, dict[str, tuple[list, int]]] = {}
         self._hoisted: dict[str, list[A.Decl]] = {}
         self._print_pending: dict[int, bool] = {}
@@ -132,10 +136,8 @@ class Interpreter:
         self.timers: dict[int, int] = {}  # TmReset n -> tick
         self.io_labels: dict[str, int] = {}  # I/O label (lower case) -> bit or port number
         self.vision: dict[str, object] = {}  # "seq.object.property" (lower case) -> VGet value (vision stub)
-        from . import robot_commands  # noqa: F401 - registers the robot commands
-        from .builtins import FUNCTIONS
-        from .commands import COMMANDS
-
+        self.tmout = 0.0  # TMOut: seconds a plain Wait cond may wait (0: forever)
+        self.base_dir = None  # the folder file names (LoadPoints, WOpen...) are relative to (None: the cwd)
         self.functions = FUNCTIONS
         self.commands = COMMANDS
         self._exec = {
@@ -160,6 +162,7 @@ class Interpreter:
     # ---- program data --------------------------------------------------------------------------------------
     def _init_data(self):
         self.globals.clear()
+        self._preserved: set[str] = set()  # names declared Global Preserve (their array limit, limits.py)
         self.declared = {d.name.lower(): d for m in self.program.modules for d in m.decls
                          if isinstance(d, A.Declare)}
         for m in self.program.modules:
@@ -167,9 +170,11 @@ class Interpreter:
             for d in m.decls:
                 if isinstance(d, A.Decl):
                     target = self.globals if d.scope == "global" else mv
+                    kind = "preserve" if d.preserve and d.scope == "global" else "global"
                     for v in d.vars:
-                        kind = "preserve" if d.preserve and d.scope == "global" else "global"
                         target[v.name.lower()] = self._new_var(d.type, v, None, kind, d.span)
+                        if kind == "preserve":
+                            self._preserved.add(v.name.lower())
                 elif isinstance(d, A.Const):
                     value = self.eval(d.expr, None)
                     mv[d.name.lower()] = Variable(d.type or _type_of(value), None,
@@ -224,8 +229,6 @@ class Interpreter:
             if self.sched.failure is not None:
                 raise self.sched.failure from None
         finally:
-            from .commands import close_all_files
-
             close_all_files(self)
             self.finish_output()
 
@@ -248,28 +251,25 @@ class Interpreter:
         return self.sched.current
 
     # ---- statements ----------------------------------------------------------------------------------------
-    def _labels_of(self, stmts: list) -> dict[str, int]:
-        key = id(stmts)
-        labels = self._label_cache.get(key)
-        if labels is None:
-            labels = {s.name.lower(): i for i, s in enumerate(stmts) if isinstance(s, A.Label)}
-            self._label_cache[key] = labels
-        return labels
+    def _label_index(self, stmts: list, label: str) -> int | None:
+        """Where ``label`` stands in ``stmts`` (None if not there). Cached by the list's id with the list itself:
+        a typed line's list (Command Window) is freed after it runs, and a new list may get its id."""
+        entry = self._label_cache.get(id(stmts))
+        if entry is None or entry[0] is not stmts:
+            entry = (stmts, {s.name.lower(): i for i, s in enumerate(stmts) if isinstance(s, A.Label)})
+            self._label_cache[id(stmts)] = entry
+        return entry[1].get(label)
 
     def run_block(self, stmts: list, frame: Frame, start: int = 0, resolve_goto: bool = True):
-        labels = self._labels_of(stmts) if resolve_goto else {}
         i, n = start, len(stmts)
         while i < n:
             stmt = stmts[i]
             try:
                 self.exec_stmt(stmt, frame)
                 i += 1
+                continue
             except GotoSignal as g:
-                j = labels.get(g.label)
-                if j is None:
-                    raise
-                frame.in_handler = False
-                i = j
+                label = g.label
             except SpelRuntimeError as e:
                 if e.span is None:
                     e.span = stmt.span
@@ -278,12 +278,15 @@ class Interpreter:
                 action = self.handle_error(frame, e, stmt)
                 if action == "next":
                     i += 1
-                elif action != "retry":  # ("goto", label): EResume label, or a GoTo out of the handler
-                    j = labels.get(action[1])
-                    if j is None:
-                        raise GotoSignal(action[1]) from None
-                    frame.in_handler = False
-                    i = j
+                    continue
+                if action == "retry":
+                    continue
+                label = action[1]  # ("goto", label): EResume label, or a GoTo out of the handler
+            j = self._label_index(stmts, label) if resolve_goto else None
+            if j is None:
+                raise GotoSignal(label) from None
+            frame.in_handler = False
+            i = j
 
     def exec_stmt(self, stmt, frame: Frame):
         frame.stmt = stmt
@@ -434,8 +437,6 @@ class Interpreter:
     def exec_print(self, stmt: A.Print, frame):
         text = "".join(V.format_value(self.eval(e, frame)) for e in stmt.items)
         if stmt.port is not None:
-            from .commands import port_write
-
             port_write(self, self.eval(stmt.port, frame), text + ("\r\n" if stmt.newline else ""))
             return
         self.write(text + ("\n" if stmt.newline else ""))
@@ -444,8 +445,6 @@ class Interpreter:
         self.out.write(text)
 
     def exec_input(self, stmt: A.Input, frame):
-        from .commands import input_statement
-
         input_statement(self, frame, stmt)
 
     def exec_onerr(self, stmt: A.OnErr, frame):
@@ -492,13 +491,9 @@ class Interpreter:
         raise ExitFunction()
 
     def exec_wait(self, stmt: A.Wait, frame):
-        from .commands import wait_statement
-
         wait_statement(self, frame, stmt)
 
     def exec_xqt(self, stmt: A.Xqt, frame):
-        from .commands import xqt_statement
-
         xqt_statement(self, frame, stmt)
 
     def exec_trap(self, stmt: A.Trap, frame):
@@ -538,17 +533,13 @@ class Interpreter:
             if action == "call":
                 self.call_function(fn, [], frame, span)
             else:
-                from .commands import spawn_function
-
                 spawn_function(self, None, fn, [], span)
 
     def _array_kind(self, name: str, var, frame) -> str:
         """Which element limit applies to ``var`` (spel.interp.limits): local, Global Preserve or global."""
         if frame is not None and frame.locals.get(name.lower()) is var:
             return "local"
-        preserved = {v.name.lower() for m in self.program.modules for d in m.decls
-                     if isinstance(d, A.Decl) and d.preserve and d.scope == "global" for v in d.vars}
-        return "preserve" if name.lower() in preserved else "global"
+        return "preserve" if name.lower() in self._preserved else "global"
 
     def exec_redim(self, stmt: A.Redim, frame):
         var = self.lookup(stmt.name, frame)
@@ -697,8 +688,6 @@ class Interpreter:
             if var is not None and var.dims is not None:
                 var.value[self.index_of(var, target.args, frame, target.name)] = V.coerce(var.type, value)
                 return
-            from .builtins import assign_call
-
             assign_call(self, target, value, frame)
             return
         raise SpelRuntimeError(3006, "assignment to this target is not emulated")
@@ -735,8 +724,6 @@ class Interpreter:
         n = self.point_number(e.name)
         if n is not None:
             return self.ctl.point(n)
-        from .builtins import CONSTANTS
-
         key = e.key
         if key in CONSTANTS:
             return CONSTANTS[key]

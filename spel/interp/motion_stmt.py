@@ -29,7 +29,7 @@ def _clock(interp):
     interp.ctl.clock = lambda: sched.tick
 
 
-def _condition(interp, frame, expr, default, what):
+def _condition(interp, frame, expr, default):
     """The condition of Till/Find/Sense: the modifier's own expression, else the one the statement set, else
     the power-on default ``Sw(0) = On``."""
     if expr is None:
@@ -117,9 +117,9 @@ def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, 
     if wait:
         sched.sleep(wait)
     run = ctl.motion(command, targets, line=line, now_tick=sched.tick, **kw)
-    till_cond = _condition(interp, frame, till, ctl.till_default, "Till")
-    sense_cond = _condition(interp, frame, sense, ctl.sense_default, "Sense") if command == "jump" else None
-    find_cond = _condition(interp, frame, find, ctl.find_default, "Find")
+    till_cond = _condition(interp, frame, till, ctl.till_default)
+    sense_cond = _condition(interp, frame, sense, ctl.sense_default) if command == "jump" else None
+    find_cond = _condition(interp, frame, find, ctl.find_default)
     ctl.posfound = False if find_cond is not None else ctl.posfound
 
     def watched():

@@ -74,8 +74,6 @@ def label_problems(f: A.Function) -> list[SpelSyntaxError]:
             targets = [s.target]
         elif isinstance(s, A.Trap) and s.action == "goto":
             targets = [s.target]
-        elif isinstance(s, A.If):  # single-line If bodies hold GoTos too (walk_stmts visits them as lists)
-            pass
         for t in targets:
             if t.lower() not in labels:
                 out.append(SpelSyntaxError(f"label {t} is not defined in Function {f.name}", s.span, number=3108))

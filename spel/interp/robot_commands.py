@@ -11,7 +11,7 @@ from ..kinematics.frames import inv_pose, make_pose, pose_from_xyzuvw, xyzuvw_fr
 from ..points import Point
 from ..syntax import ast as A
 from . import motion_stmt
-from . import robot_functions  # noqa: F401 - registers the motion functions
+from .robot_functions import joint_index, pulses_to_joints  # (importing it registers the motion functions)
 from . import values as V
 from .commands import _num, _onoff, _values, command
 
@@ -315,22 +315,11 @@ def _sense(interp, frame, stmt):
 
 
 # ---- joint moves: Pulse, JTran, PTran, Home, HomeSet --------------------------------------------------------
-def _pulses_to_joints(ctl, pulses):
-    return [p / k for p, k in zip(pulses, ctl.robot.pulses_per_unit)]
-
-
 @command("pulse")
 def _pulse(interp, frame, stmt):
     n = interp.ctl.robot.n
     vals = [float(_num(v)) for v in _values(interp, frame, stmt, n, n)]
-    motion_stmt.joint_move(interp, frame, stmt, _pulses_to_joints(interp.ctl, vals))
-
-
-def _joint_number(ctl, j):
-    j = int(_num(j))
-    if not 1 <= j <= ctl.robot.n:
-        raise SpelRuntimeError(2265, f"joint {j} out of range (1-{ctl.robot.n})")
-    return j - 1
+    motion_stmt.joint_move(interp, frame, stmt, pulses_to_joints(interp.ctl, vals))
 
 
 @command("jtran")
@@ -339,7 +328,7 @@ def _jtran(interp, frame, stmt):
     j, d = _values(interp, frame, stmt, 2, 2)
     ctl = interp.ctl
     q = _target_base(ctl)
-    q[_joint_number(ctl, j)] += float(_num(d))
+    q[joint_index(ctl, j)] += float(_num(d))
     motion_stmt.joint_move(interp, frame, stmt, q)
 
 
@@ -349,7 +338,7 @@ def _ptran(interp, frame, stmt):
     j, d = _values(interp, frame, stmt, 2, 2)
     ctl = interp.ctl
     q = _target_base(ctl)
-    k = _joint_number(ctl, j)
+    k = joint_index(ctl, j)
     q[k] += float(_num(d)) / ctl.robot.pulses_per_unit[k]
     motion_stmt.joint_move(interp, frame, stmt, q)
 
@@ -363,7 +352,7 @@ def _target_base(ctl):
 def _homeset(interp, frame, stmt):
     n = interp.ctl.robot.n
     vals = [float(_num(v)) for v in _values(interp, frame, stmt, n, n)]
-    interp.ctl.homeset = np.asarray(_pulses_to_joints(interp.ctl, vals))
+    interp.ctl.homeset = np.asarray(pulses_to_joints(interp.ctl, vals))
 
 
 @command("home")

@@ -22,7 +22,7 @@ def _here(interp):
     return interp.ctl.here()
 
 
-def _joint_index(ctl, j) -> int:
+def joint_index(ctl, j) -> int:
     j = int(num(j))
     if not 1 <= j <= ctl.robot.n:
         raise SpelRuntimeError(2265, f"joint {j} out of range (1-{ctl.robot.n})")
@@ -31,13 +31,13 @@ def _joint_index(ctl, j) -> int:
 
 @values_fn("agl", n=(1, 1))
 def _agl(interp, j):
-    return float(interp.ctl.joints_now()[_joint_index(interp.ctl, j)])
+    return float(interp.ctl.joints_now()[joint_index(interp.ctl, j)])
 
 
 @values_fn("pls", n=(1, 1))
 def _pls(interp, j):
     ctl = interp.ctl
-    k = _joint_index(ctl, j)
+    k = joint_index(ctl, j)
     return int(round(float(ctl.joints_now()[k]) * ctl.robot.pulses_per_unit[k]))
 
 
@@ -50,9 +50,9 @@ def joint_point(ctl, joints) -> Point:
     return Point(tuple(float(c) for c in xyzuvw_from_pose(ctl.tcp_pose(q))), 0, cfg, tuple(float(v) for v in q))
 
 
-@values_fn("agltopls", n=(1, 9))
+@values_fn("agltopls", "ja", n=(1, 9))
 def _agltopls(interp, *angles):
-    """``AglToPls(j1, ..., jn)``: the point at these joint angles (deg, mm)."""
+    """``AglToPls(j1, ..., jn)`` and ``JA(j1, ..., jn)``: the point at these joint angles (deg, mm)."""
     return joint_point(interp.ctl, [float(num(a)) for a in angles])
 
 
@@ -60,7 +60,11 @@ def _agltopls(interp, *angles):
 def _pulse(interp, *pulses):
     """``Pulse(p1, ..., pn)``: the point at these joint pulses."""
     ctl = interp.ctl
-    return joint_point(ctl, [float(num(p)) / k for p, k in zip(pulses, ctl.robot.pulses_per_unit)])
+    return joint_point(ctl, pulses_to_joints(ctl, [float(num(p)) for p in pulses]))
+
+
+def pulses_to_joints(ctl, pulses) -> list[float]:
+    return [p / k for p, k in zip(pulses, ctl.robot.pulses_per_unit)]
 
 
 @values_fn("js", n=(0, 0))

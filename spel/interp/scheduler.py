@@ -130,8 +130,9 @@ class Scheduler:
         self._pass_on(me, waiting=True)
         return not me.timed_out
 
-    def _candidate(self) -> Task | None:
-        best, best_key = None, None
+    def _candidate(self) -> tuple[Task | None, float]:
+        """The task to run next and the tick it may run at (NEVER if none can)."""
+        best, best_key = None, (NEVER, 0)
         for t in sorted(self.tasks.values(), key=lambda t: t.number):
             if t.halted and not t.quit:
                 continue
@@ -146,19 +147,16 @@ class Scheduler:
                     key = (t.wake, t.number)
             else:
                 continue
-            if best_key is None or key < best_key:
+            if best is None or key < best_key:
                 best, best_key = t, key
-        return best
+        return best, best_key[0]
 
     def _pass_on(self, me: Task, waiting: bool):
         """Give the baton to the next task; if ``waiting``, block until it comes back to ``me``."""
         while True:
             if self.failure is not None and waiting:
                 raise TaskQuit()
-            nxt = self._candidate()
-            target = NEVER if nxt is None else (
-                nxt.wake if nxt.state == "waiting" and not nxt.quit and not (nxt.cond is not None and nxt.cond())
-                else self.tick)
+            nxt, target = self._candidate()
             if target == NEVER:
                 if waiting:  # everyone (me included) is waiting forever
                     me.state = "ready"

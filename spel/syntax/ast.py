@@ -355,7 +355,6 @@ class Function:
     type: str | None
     body: list[Stmt]
     span: Span
-    labels: dict[str, int] = field(default_factory=dict)  # filled by the interpreter's resolver
 
     @property
     def key(self) -> str:

@@ -43,15 +43,15 @@ class _Folder:
                     self.depth -= 1
                     continue
                 if s.kind == "fend" and opener is not None:
-                    raise _err(opener, f"{_describe(opener)} without {_closer_for(opener)}")
+                    raise _unclosed(opener)
                 raise _err(s, f"{_CLOSERS[s.kind]} without {_CLOSER_OWNER[s.kind]}")
             if isinstance(s, A.FunctionStart):
                 if opener is not None:
-                    raise _err(opener, f"{_describe(opener)} without {_closer_for(opener)}")
+                    raise _unclosed(opener)
                 raise _err(s, "Function inside a function (missing Fend?)")
             out.append(s)
         if opener is not None:
-            raise _err(opener, f"{_describe(opener)} without {_closer_for(opener)}")
+            raise _unclosed(opener)
         return out, None
 
     def block(self, m: A.Marker) -> A.Stmt:
@@ -97,16 +97,12 @@ class _Folder:
         raise AssertionError(m.kind)  # pragma: no cover
 
 
-def _describe(m) -> str:
-    if isinstance(m, A.FunctionStart):
-        return f"Function {m.name}"
-    return _OPENER_NAMES[m.kind]
+_CLOSER_OF = {"if": "EndIf", "for": "Next", "do": "Loop", "while": "Wend", "select": "Send"}
 
 
-def _closer_for(m) -> str:
-    if isinstance(m, A.FunctionStart):
-        return "Fend"
-    return {"if": "EndIf", "for": "Next", "do": "Loop", "while": "Wend", "select": "Send"}[m.kind]
+def _unclosed(opener: A.Marker) -> SpelSyntaxError:
+    """``If without EndIf``, at the opener's line (openers are block Markers: Functions are not nested)."""
+    return _err(opener, f"{_OPENER_NAMES[opener.kind]} without {_CLOSER_OF[opener.kind]}")
 
 
 def fold_module(file: str, stmts: list[A.Stmt]) -> A.Module:
@@ -118,7 +114,9 @@ def fold_module(file: str, stmts: list[A.Stmt]) -> A.Module:
         s = stmts[folder.i]
         folder.i += 1
         if isinstance(s, A.FunctionStart):
-            body, fend = _function_body(folder, s)
+            body, fend = folder.body({"fend"}, None)
+            if fend is None:
+                raise _err(s, f"Function {s.name} without Fend")
             functions.append(A.Function(s.name, s.params, s.type, body, s.span))
         elif isinstance(s, (A.Decl, A.Const, A.Declare, A.Label)):
             decls.append(s)
@@ -129,13 +127,3 @@ def fold_module(file: str, stmts: list[A.Stmt]) -> A.Module:
         else:
             raise _err(s, "statement outside a function (only declarations may stand there)")
     return A.Module(file, decls, functions)
-
-
-def _function_body(folder: _Folder, start: A.FunctionStart):
-    body: list[A.Stmt] = []
-    while True:
-        part, marker = folder.body({"fend"}, None)
-        body.extend(part)
-        if marker is not None:
-            return body, marker
-        raise _err(start, f"Function {start.name} without Fend")

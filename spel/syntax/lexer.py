@@ -96,21 +96,17 @@ class FastLexer(Lexer):
                     word = m.group(0)
                     stop = m.end()
                     low = word.lower()
+                    typ = None
                     if stop < end and text[stop] == "(" and "CALL_NAME" in accepts and low not in not_call:
                         typ = "CALL_NAME"
-                    elif (low[0] in "cdl") and any(n in accepts for n, _ in special):
-                        typ = None
+                    elif low[0] in "cdl":  # C0-C7 (Arch), D n (parallel), Line Input: if the state takes them
                         for n, rx in special:
                             if n in accepts:
                                 sm = rx.match(text, pos)
                                 if sm is not None:
                                     typ, stop, word = n, sm.end(), sm.group(0)
                                     break
-                        if typ is None:
-                            typ = keywords.get(low)
-                            if typ is None or typ not in accepts:
-                                typ = "NAME" if "NAME" in accepts else None
-                    else:
+                    if typ is None:
                         typ = keywords.get(low)
                         if typ is None or typ not in accepts:
                             typ = "NAME" if "NAME" in accepts else None
@@ -142,8 +138,7 @@ class FastLexer(Lexer):
                 if two in _TWO_CHAR_CMP and "CMP_OP" in accepts:
                     tok = Token("CMP_OP", two, pos, line, col)
                     pos += 2
-                elif ch == "," and "TRAILING_COMMA" in accepts and self.trailing_comma.match(text, pos):
-                    m = self.trailing_comma.match(text, pos)
+                elif ch == "," and "TRAILING_COMMA" in accepts and (m := self.trailing_comma.match(text, pos)):
                     tok = Token("TRAILING_COMMA", m.group(0), pos, line, col)
                     pos = m.end()
                 else:

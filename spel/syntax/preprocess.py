@@ -126,12 +126,11 @@ class Preprocessor:
                 raise SpelSyntaxError(f"line is {len(raw)} characters long; a line holds at most {MAX_LINE_LENGTH}",
                                       Span(file, lineno, MAX_LINE_LENGTH + 1), number=3010)
             m = _DIRECTIVE.match(raw)
-            if m and raw.lstrip().startswith("#"):
+            if m:
                 word, rest = m.group(1).lower(), m.group(2)
                 on = all(active)
                 if word in ("ifdef", "ifndef"):
-                    name = rest.split()[0].lower() if rest.split() else ""
-                    active.append((name in self.macros) == (word == "ifdef"))
+                    active.append((_first_word(rest) in self.macros) == (word == "ifdef"))
                 elif word == "else":
                     if not active:
                         raise SpelSyntaxError("#else without #ifdef", span, number=3000)
@@ -145,7 +144,7 @@ class Preprocessor:
                 elif word == "define":
                     self._define(rest, span)
                 elif word == "undef":
-                    self.macros.pop(rest.split()[0].lower() if rest.split() else "", None)
+                    self.macros.pop(_first_word(rest), None)
                     self._macro_rx = None
                 elif word == "include":
                     self._emit("", file, lineno)
@@ -233,6 +232,12 @@ class Preprocessor:
         return self._expand(text, span, depth + 1) if changed else text
 
 
+def _first_word(rest: str) -> str:
+    """The macro name after ``#ifdef``/``#ifndef``/``#undef`` (lower case; "" if none)."""
+    words = rest.split()
+    return words[0].lower() if words else ""
+
+
 def _macro_args(line: str, pos: int):
     """Arguments of a macro call starting at ``line[pos:]`` (after the name): (list, end) or (None, pos)."""
     i = pos
@@ -254,7 +259,7 @@ def _macro_args(line: str, pos: int):
             depth -= 1
             if depth == 0:
                 args.append(line[start:j].strip())
-                return ([a for a in args] if args != [""] else []), j + 1
+                return (args if args != [""] else []), j + 1
         elif ch == "," and depth == 1:
             args.append(line[start:j].strip())
             start = j + 1
