@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 import traceback
 
@@ -63,6 +64,12 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("spel: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of our output went away (`spel diff A B | head`): stop as SIGPIPE would
+        try:  # and keep the interpreter's exit flush from failing on the closed pipe again
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 141
     except Exception:  # noqa: BLE001 - the one place a bug of ours may surface
         if args.debug:
             traceback.print_exc()

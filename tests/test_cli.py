@@ -53,3 +53,16 @@ def test_bad_command_line_exit_2():
 def test_unknown_robot_is_an_error_not_a_traceback():
     r = spel("run", PROGRAMS / "paper_ecp.prg", "--robot", "nosuch")
     assert r.returncode == 1 and "error 2201" in r.stderr
+
+
+def test_a_reader_that_stops_early_ends_the_run_quietly(tmp_path):
+    """``spel run P | head -1``: once the pipe's reader is gone the run stops as SIGPIPE would (141), with no
+    internal-error report (the output is far larger than a pipe's buffer, so the writer must meet the close)."""
+    prg = tmp_path / "many.prg"
+    prg.write_text('Function main\n Integer i\n For i = 1 To 200000\n  Print "line ", i\n Next\nFend\n')
+    p = subprocess.Popen([sys.executable, "-m", "spel", "run", str(prg)], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline() == "line 1\n"
+    p.stdout.close()
+    err = p.stderr.read()
+    assert p.wait(timeout=60) == 141 and "internal error" not in err and "Traceback" not in err
