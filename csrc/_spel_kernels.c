@@ -723,27 +723,15 @@ static PyObject *k_xyzuvw(PyObject *self, PyObject *const *args, Py_ssize_t narg
 
 /* ---- motion ------------------------------------------------------------------------------------------ */
 
-/* trapezoid(dt, duration, distance, peak, t_acc, t_cruise, a, d, t_out (n,), x_out (n,)): sample instants
- * k dt (k = 1..n, the last clamped to duration) and the distance covered at each (Trapezoid.pos). */
-static PyObject *k_trapezoid(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    if (!nargs_ok(nargs, 10, "trapezoid")) return NULL;
-    double v[8];
-    for (int i = 0; i < 8; i++) {
-        v[i] = PyFloat_AsDouble(args[i]);
-        if (v[i] == -1.0 && PyErr_Occurred()) return NULL;
-    }
-    Buf b[2];
-    memset(b, 0, sizeof b);
-    PyObject *ret = NULL;
-    if (get_buf(args[8], &b[0], -1, 'd', 1, "t_out") < 0) goto done;
-    Py_ssize_t n = b[0].view.len / 8;
-    if (get_buf(args[9], &b[1], n, 'd', 1, "x_out") < 0) goto done;
+/* Trapezoid.pos on the sample instants k dt (k = 1..n, the last clamped to duration): the distances in x and,
+ * when t is not NULL, the instants in t. */
+static void trapezoid_fill(const double *v, double *t, double *x, Py_ssize_t n) {
     double dt = v[0], duration = v[1], distance = v[2], vp = v[3], ta = v[4], tc = v[5], a = v[6], d = v[7];
-    double t2 = ta + tc, *t = D(b[0]), *x = D(b[1]);
+    double t2 = ta + tc;
     for (Py_ssize_t k = 0; k < n; k++) {
         double tk = (double)(k + 1) * dt;
         if (tk > duration) tk = duration;
-        t[k] = tk;
+        if (t) t[k] = tk;
         double tt = tk < 0.0 ? 0.0 : tk;
         if (tt > duration) tt = duration;
         double s;
@@ -757,23 +745,71 @@ static PyObject *k_trapezoid(PyObject *self, PyObject *const *args, Py_ssize_t n
         }
         x[k] = s < distance ? s : distance;
     }
+}
+
+/* The 8 leading float arguments of trapezoid/ptp_path: dt, duration, distance, peak, t_acc, t_cruise, a, d. */
+static int trapezoid_args(PyObject *const *args, double *v) {
+    for (int i = 0; i < 8; i++) {
+        v[i] = PyFloat_AsDouble(args[i]);
+        if (v[i] == -1.0 && PyErr_Occurred()) return -1;
+    }
+    return 0;
+}
+
+/* trapezoid(dt, duration, distance, peak, t_acc, t_cruise, a, d, t_out (n,), x_out (n,)): sample instants
+ * k dt (k = 1..n, the last clamped to duration) and the distance covered at each (Trapezoid.pos). */
+static PyObject *k_trapezoid(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    KERNEL_ENTRY("trapezoid", 10, 2);
+    double v[8];
+    if (trapezoid_args(args, v) < 0 || get_buf(args[8], &b[0], -1, 'd', 1, "t_out") < 0) goto done;
+    Py_ssize_t n = b[0].view.len / 8;
+    if (get_buf(args[9], &b[1], n, 'd', 1, "x_out") < 0) goto done;
+    trapezoid_fill(v, D(b[0]), D(b[1]), n);
     KERNEL_EXIT_NONE(2);
 }
 
-/* ptp(s (n,), q0 (m,), q1 (m,), out (n,m)): q0 + s (q1 - q0), the last sample exactly q1 and s[-1] = 1. */
-static PyObject *k_ptp(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    KERNEL_ENTRY("ptp", 4, 4);
-    if (get_buf(args[0], &b[0], -1, 'd', 1, "s") < 0 || get_buf(args[1], &b[1], -1, 'd', 0, "q0") < 0) goto done;
-    Py_ssize_t n = b[0].view.len / 8, m = b[1].view.len / 8;
-    if (get_buf(args[2], &b[2], m, 'd', 0, "q1") < 0 || get_buf(args[3], &b[3], n * m, 'd', 1, "out") < 0) goto done;
-    double *s = D(b[0]), *q = D(b[3]);
-    const double *q0 = D(b[1]), *q1 = D(b[2]);
+/* Every value of the rows q (n, m) inside [lo, hi] (NaN is not); on a CP path (cp) also no joint moving more
+ * than limit from the row before it (the first from q_start). */
+static int rows_clear(const double *q, Py_ssize_t n, Py_ssize_t m, const double *q_start, const double *lo,
+                      const double *hi, const double *limit, int cp) {
+    for (Py_ssize_t k = 0; k < n; k++)
+        for (Py_ssize_t j = 0; j < m; j++) {
+            double v = q[k * m + j];
+            if (!(v >= lo[j] && v <= hi[j])) return 0;
+            if (cp) {
+                double prev = k == 0 ? q_start[j] : q[(k - 1) * m + j];
+                if (!(fabs(v - prev) <= limit[j])) return 0;
+            }
+        }
+    return 1;
+}
+
+/* ptp_path(dt, duration, distance, peak, t_acc, t_cruise, a, d, q0 (m,), q1 (m,), lo (m,), hi (m,), s_out (n,),
+ * q_out (n, m)) -> bool: a whole PTP path in one call. s_out: the normalised trapezoid's distance at each
+ * sample (as trapezoid), the last set to 1; q_out: q0 + s (q1 - q0), the last exactly q1; returns whether every
+ * sample is inside [lo, hi] (path_clear with cp false). */
+static PyObject *k_ptp_path(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    KERNEL_ENTRY("ptp_path", 14, 6);
+    double v[8];
+    if (trapezoid_args(args, v) < 0 || get_buf(args[8], &b[0], -1, 'd', 0, "q0") < 0) goto done;
+    Py_ssize_t m = b[0].view.len / 8;
+    if (get_buf(args[9], &b[1], m, 'd', 0, "q1") < 0 || get_buf(args[10], &b[2], m, 'd', 0, "lo") < 0 ||
+        get_buf(args[11], &b[3], m, 'd', 0, "hi") < 0 || get_buf(args[12], &b[4], -1, 'd', 1, "s_out") < 0)
+        goto done;
+    Py_ssize_t n = b[4].view.len / 8;
+    if (get_buf(args[13], &b[5], n * m, 'd', 1, "q_out") < 0) goto done;
+    double *s = D(b[4]), *q = D(b[5]);
+    const double *q0 = D(b[0]), *q1 = D(b[1]);
+    trapezoid_fill(v, NULL, s, n);
     if (n) s[n - 1] = 1.0;
     for (Py_ssize_t k = 0; k < n; k++)
         for (Py_ssize_t j = 0; j < m; j++) q[k * m + j] = q0[j] + s[k] * (q1[j] - q0[j]);
     if (n)
         for (Py_ssize_t j = 0; j < m; j++) q[(n - 1) * m + j] = q1[j];
-    KERNEL_EXIT_NONE(4);
+    ret = PyBool_FromLong(rows_clear(q, n, m, q0, D(b[2]), D(b[3]), NULL, 0));
+done:
+    release(b, 6);
+    return ret;
 }
 
 /* out = A @ B for 4x4 row-major matrices */
@@ -854,23 +890,7 @@ static PyObject *k_path_clear(PyObject *self, PyObject *const *args, Py_ssize_t 
     int cp = PyObject_IsTrue(args[5]);
     if (cp < 0) goto done;
     Py_ssize_t n = b[0].view.len / 8 / m;
-    const double *q = D(b[0]), *q_start = D(b[1]), *lo = D(b[2]), *hi = D(b[3]), *limit = D(b[4]);
-    int clear = 1;
-    for (Py_ssize_t k = 0; k < n && clear; k++)
-        for (Py_ssize_t j = 0; j < m; j++) {
-            double v = q[k * m + j];
-            if (!(v >= lo[j] && v <= hi[j])) {
-                clear = 0;
-                break;
-            }
-            if (cp) {
-                double prev = k == 0 ? q_start[j] : q[(k - 1) * m + j];
-                if (!(fabs(v - prev) <= limit[j])) {
-                    clear = 0;
-                    break;
-                }
-            }
-        }
+    int clear = rows_clear(D(b[0]), n, m, D(b[1]), D(b[2]), D(b[3]), D(b[4]), cp);
     ret = PyBool_FromLong(clear);
 done:
     release(b, 5);
@@ -885,7 +905,7 @@ static PyMethodDef methods[] = {
     {"numeric_ik", (PyCFunction)(void (*)(void))k_numeric_ik, METH_FASTCALL, "damped least squares IK, any chain"},
     {"xyzuvw", (PyCFunction)(void (*)(void))k_xyzuvw, METH_FASTCALL, "X, Y, Z, U, V, W of poses"},
     {"trapezoid", (PyCFunction)(void (*)(void))k_trapezoid, METH_FASTCALL, "trapezoid time law samples"},
-    {"ptp", (PyCFunction)(void (*)(void))k_ptp, METH_FASTCALL, "PTP joint interpolation"},
+    {"ptp_path", (PyCFunction)(void (*)(void))k_ptp_path, METH_FASTCALL, "a whole PTP path, checked"},
     {"cp_poses", (PyCFunction)(void (*)(void))k_cp_poses, METH_FASTCALL, "CP path TCP and flange poses"},
     {"path_clear", (PyCFunction)(void (*)(void))k_path_clear, METH_FASTCALL, "joint path check, common case"},
     {NULL, NULL, 0, NULL},

@@ -333,6 +333,8 @@ class Controller:
             raise SpelRuntimeError(2222, f"Local {p.local} is not defined")
         if p.joints is not None:
             return self.tcp_pose(np.asarray(p.joints, dtype=np.float64))
+        if p.local == 0:  # Local 0 is the base coordinate system itself
+            return p.pose
         return self.locals[p.local] @ p.pose
 
     def target_of(self, p: Point) -> Target:

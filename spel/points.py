@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -45,10 +46,13 @@ class Point:
         vals += [0.0] * (6 - len(vals))
         return Point(tuple(vals), local)
 
-    @property
+    @cached_property
     def pose(self) -> np.ndarray:
-        """4x4 pose (mm) in the point's local frame."""
-        return pose_from_xyzuvw(*self.coords)
+        """4x4 pose (mm) in the point's local frame; computed once per point and read-only (a point is a value:
+        ``Go P1`` in a loop asks the same point's pose every time)."""
+        T = pose_from_xyzuvw(*self.coords)
+        T.flags.writeable = False
+        return T
 
     def with_pose(self, T) -> "Point":
         return replace(self, coords=tuple(float(c) for c in xyzuvw_from_pose(T)), joints=None)

@@ -29,7 +29,9 @@ from spel.kinematics.frames import pose_from_xyzuvw, xyzuvw_from_pose  # noqa: E
 from spel.kinematics.ik import CHUNK, Config, zero_config_axes  # noqa: E402
 from spel.kinematics.robot import load_robot  # noqa: E402
 from spel.motion import kernels as mk  # noqa: E402
-from spel.motion.base import check_joint_path, profile_samples  # noqa: E402
+from spel.errors import MotionError  # noqa: E402
+from spel.motion.base import MotionRequest, Speeds, check_joint_path, profile_samples  # noqa: E402
+from spel.motion.ptp import plan_joint_move  # noqa: E402
 from spel.motion.profiles import Trapezoid, normalised_ptp  # noqa: E402
 
 TOL = 1e-9
@@ -64,14 +66,15 @@ def _same_solve(r, T, q_ref, cfg, path):
 def test_wrappers_run_when_on_and_step_aside_when_off():
     """Pins that the "on" side of every comparison below runs the C module and "off" the numpy path: each wrapper
     returns a result with kernels on and None with them off."""
-    r, g, Q, s = load_robot("cx4"), load_robot("gx8"), np.random.default_rng(0).uniform(-30, 30, (3, 6)), np.ones(3)
+    r, g, Q = load_robot("cx4"), load_robot("gx8"), np.random.default_rng(0).uniform(-30, 30, (3, 6))
     T, c, (lo, hi) = r.fk(Q), r.solver._kernel_consts, r.solver._range_cols
     calls = [lambda: kk.chain_fk(Q, r._fk_kernel_args), lambda: kk.xyzuvw_of(T, 1e-9),
              lambda: kk.spherical_wrist_path(T, Q[0], c, True, True, True, 63),
              lambda: kk.spherical_wrist_target(T, Q[0], c, True, True, True, 1, None, lo, hi, 63),
              lambda: kk.scara(g.fk(np.zeros((2, 4))), np.zeros(4), g.solver._kernel_consts, 1, 1, 11, lo[:4], hi[:4]),
              lambda: kk.numeric_ik(T, Q[0], r._fk_kernel_args, lo, hi, 1e-10, 1e-6, 200),
-             lambda: mk.trapezoid_samples(Trapezoid(1.0, 1.0, 1.0, 1.0), 0.1), lambda: mk.ptp_samples(s, Q[0], Q[1]),
+             lambda: mk.trapezoid_samples(Trapezoid(1.0, 1.0, 1.0, 1.0), 0.1),
+             lambda: mk.ptp_path(Trapezoid(1.0, 1.0, 1.0, 1.0), 0.1, Q[0], Q[1], lo, hi),
              lambda: mk.joint_path_clear(Q, Q[0], lo, hi, np.full(6, 99.0), True)]
     assert all(on is not None and off is None for on, off in map(both, calls))
 
@@ -324,6 +327,42 @@ def test_profile_samples():
     assert all(len(a) == 0 for pair in both(lambda: profile_samples(profs[0], 0.001)) for a in pair)
 
 
+def _plan(req, q1):
+    """plan_joint_move's trajectory, or the error it raised."""
+    try:
+        return plan_joint_move(req, q1)
+    except MotionError as exc:
+        return exc
+
+
+@pytest.mark.parametrize("rid", ["cx4", "gx8"])
+def test_ptp_paths(rid):
+    """plan_joint_move (ptp_path: time law, interpolation and range check in one call) vs the numpy sequence on
+    random moves inside the range, a target outside it (4001 raised before any sample), a start outside it (the
+    path cut at its first sample outside) and no move at all: the same samples, fractions, times and errors."""
+    r = load_robot(rid)
+    rng = np.random.default_rng(7)
+    lo, hi = r.range[:, 0], r.range[:, 1]
+    moves = [(rng.uniform(lo, hi), rng.uniform(lo, hi)) for _ in range(20)]
+    inside = rng.uniform(lo, hi)
+    outside = inside.copy()
+    outside[1] = hi[1] + 5.0
+    moves += [(inside, outside), (outside, inside), (inside, inside.copy())]
+    for q0, q1 in moves:
+        req = MotionRequest("go", r, q0, [], np.eye(4), Speeds(speed=50, accel=40, decel=30), 0.001)
+        on, off = both(lambda: _plan(req, q1))
+        if isinstance(off, MotionError):
+            assert isinstance(on, MotionError) and (on.number, str(on)) == (off.number, str(off))
+            continue
+        assert (on.error is None) == (off.error is None) and on.ticks == off.ticks
+        assert (on.duration, on.decel_start) == (off.duration, off.decel_start)
+        for a, b in ((on.q, off.q), (on.progress, off.progress), (on.travel, off.travel)):
+            close(a, b)
+    cut = plan_joint_move(MotionRequest("go", r, outside, [], np.eye(4), Speeds(), 0.001), inside)
+    assert cut.error.number == 4001 and cut.ticks == 0  # its first sample is still outside
+    assert isinstance(_plan(MotionRequest("go", r, inside, [], np.eye(4), Speeds(), 0.001), outside), MotionError)
+
+
 @pytest.mark.parametrize("rid", ["cx4", "gx8"])
 def test_check_joint_path(rid):
     """check_joint_path (joint_path_clear, then the numpy diagnosis) vs the numpy checks: the same (index,
@@ -423,10 +462,13 @@ def test_bad_buffers_raise():
 
     def o(*shape, dtype=np.float64):
         return np.full(shape, 7.0, dtype)
+    tp = (0.01, 1.0, 1.0, 1.0, 0.5, 0.0, 2.0, 2.0)  # dt and a trapezoid's numbers
     cases = [(k.chain_fk, (q, n, *chain), o(4, 4, 4)), (k.chain_fk, (q, n, *chain), o(5, 4, 4, dtype=np.float32)),
              (k.chain_fk, (q, n, *chain), o(5, 4, 8)[..., ::2]), (k.chain_fk, (q, n, *chain), ro),
-             (k.chain_fk, (q, 7, *chain), o(5, 4, 4)), (k.ptp, (s, q[0], np.zeros(5)), o(5, 6)),
-             (k.ptp, (s, q[0], q[1]), o(5, 5)), (k.ptp, (np.arange(5), q[0], q[1]), o(5, 6)),  # int64 fractions
+             (k.chain_fk, (q, 7, *chain), o(5, 4, 4)), (k.ptp_path, (*tp, q[0], np.zeros(5), lo, hi, o(5)), o(5, 6)),
+             (k.ptp_path, (*tp, q[0], q[1], lo, hi, o(5)), o(5, 5)), (k.ptp_path, (*tp, q[0], q[1], lo[:5], hi, o(5)),
+                                                                   o(5, 6)),
+             (k.ptp_path, (*tp, q[0], q[1], lo, hi, o(5, dtype=np.int64)), o(5, 6)),  # int64 fractions
              (k.trapezoid, (0.01, 1.0, 1.0, 1.0, 0.5, 0.0, 2.0, 2.0, o(100)), o(99)),
              (k.xyzuvw, (F, 1e-9), o(4, 6)), (k.sw_path, (F, q[0], c[:-1], 1, 1, 1, 63), o(3, 6)),
              (k.sw_target, (F, q[0], c, 1, 1, 1, 0, 0, 0, 0, lo[:5], hi, 63), o(3, 6)),
@@ -441,4 +483,4 @@ def test_bad_buffers_raise():
             fn(*args, out)
         assert all(np.array_equal(a, b) for a, b in zip(arrays, before))
     with pytest.raises(TypeError):
-        k.ptp(s, q[0])
+        k.ptp_path(s, q[0])

@@ -192,7 +192,7 @@ def profile_samples(prof, dt: float):
     return out
 
 
-def _path_limits(robot, dt: float):
+def path_limits(robot, dt: float):
     """(lower, upper, step limit, speed limit) of the joint path checks: the range with ``robot.out_of_range``'s
     tolerance, the most a joint may move in one sample of a CP path (the flip or the speed limit, whichever is
     lower), and the speed limit alone (per sample); computed once per robot and dt."""
@@ -217,7 +217,7 @@ def check_joint_path(robot, q_start, q, dt, cp: bool):
     n = len(q)
     if n == 0:
         return 0, None
-    lo, hi, limit, speed = _path_limits(robot, dt)
+    lo, hi, limit, speed = path_limits(robot, dt)
     clear = joint_path_clear(q, q_start, lo, hi, limit, cp)  # the common case in one compiled loop, or None
     if clear:
         return n, None

@@ -1,8 +1,9 @@
 """Wrappers of the compiled motion kernels (:mod:`spel.native`, csrc/_spel_kernels.c): they allocate the
 outputs and call one loop over samples. Each returns None when the kernels are off; the caller then runs its
-numpy code, which the kernel follows formula by formula (``Trapezoid.pos`` on ``sample_times``, the PTP
-interpolation of ``plan_joint_move``, the slerp / ECP / Tool / Base products of a CP path, the common case of
-``check_joint_path``); tests/test_native.py holds them equal within 1e-9. Units: mm, s, joints in SPEL units.
+numpy code, which the kernel follows formula by formula (``Trapezoid.pos`` on ``sample_times``; the PTP path
+of ``plan_joint_move``: time law, interpolation and range check in one call; the slerp / ECP / Tool / Base
+products of a CP path; the common case of ``check_joint_path``); tests/test_native.py holds them equal within
+1e-9. Units: mm, s, joints in SPEL units.
 """
 from __future__ import annotations
 
@@ -34,16 +35,20 @@ def trapezoid_samples(prof, dt: float):
     return t, x
 
 
-def ptp_samples(s, q0, q1):
-    """Joint samples (N, n) q0 + s (q1 - q0) for fractions s (N,) (float64, modified: s[-1] = 1), the last
-    exactly q1. None when the kernels are off."""
+def ptp_path(prof, dt: float, q0, q1, lo, hi):
+    """A whole PTP path in one compiled call: (s, q, clear) with s (N,) the normalised profile ``prof`` at the
+    sample instants (``trapezoid_samples``' distances, the last set to 1), q (N, n) = q0 + s (q1 - q0), the last
+    exactly q1, and ``clear`` whether every sample is inside [lo, hi] (``joint_path_clear`` of a PTP path).
+    lo, hi: contiguous float64 (n,). None when the kernels are off."""
     k = native.kernels()
     if k is None:
         return None
-    q0 = np.ascontiguousarray(q0, dtype=np.float64)
-    out = np.empty((len(s), len(q0)))
-    k.ptp(s, q0, np.ascontiguousarray(q1, dtype=np.float64), out)
-    return out
+    q0, q1 = np.ascontiguousarray(q0, dtype=np.float64), np.ascontiguousarray(q1, dtype=np.float64)
+    n = sample_count(prof.duration, dt)
+    s, q = np.empty(n), np.empty((n, len(q0)))
+    clear = k.ptp_path(dt, prof.duration, prof.distance, prof.peak, prof.t_acc, prof.t_cruise, prof.a, prof.d,
+                       q0, q1, lo, hi, s, q)
+    return s, q, clear
 
 
 def cp_poses(P, s, slerp, ecp, end, inv_tool, base):

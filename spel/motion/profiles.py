@@ -7,35 +7,39 @@ triangle with the highest reachable peak. ``pos/vel(t)`` are vectorised and clam
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
 import numpy as np
 
 
-@dataclass(frozen=True)
 class Trapezoid:
-    """(The derived times and peak, ``peak``, ``t_acc``, ``t_dec``, ``t_cruise``, ``duration`` and
-    ``decel_start``, are computed once, in Python floats, when the profile is made.)"""
+    """The profile's derived times and peak (``peak``, ``t_acc``, ``t_dec``, ``t_cruise``, ``duration``,
+    ``decel_start``) are computed once, in Python floats, when it is made (a plain slotted class: a PTP motion
+    makes one, and a frozen dataclass's set-up cost several microseconds)."""
 
-    distance: float
-    v: float
-    a: float
-    d: float
+    __slots__ = ("distance", "v", "a", "d", "peak", "t_acc", "t_dec", "t_cruise", "duration", "decel_start")
 
-    def __post_init__(self):
-        L, v, a, d = float(self.distance), float(self.v), float(self.a), float(self.d)
+    def __init__(self, distance: float, v: float, a: float, d: float):
+        L, v, a, d = float(distance), float(v), float(a), float(d)
         if L < 0 or v <= 0 or a <= 0 or d <= 0:
-            raise ValueError(f"Expected distance >= 0 and positive v, a, d, got {self}")
+            raise ValueError(f"Expected distance >= 0 and positive v, a, d, got {L}, {v}, {a}, {d}")
+        self.distance, self.v, self.a, self.d = L, v, a, d
         # highest speed reached: v, or the triangle's peak sqrt(2 L a d / (a + d))
         vp = min(v, math.sqrt(2.0 * L * a * d / (a + d)))
         t_acc, t_dec = vp / a, vp / d
         t_cruise = max(L - vp * vp / (2 * a) - vp * vp / (2 * d), 0.0) / vp if vp > 0 else 0.0
-        derived = dict(peak=vp, t_acc=t_acc, t_dec=t_dec, t_cruise=t_cruise,
-                       duration=0.0 if L == 0 else t_acc + t_cruise + t_dec,
-                       # when deceleration begins (where a CP motion hands over to the next one)
-                       decel_start=t_acc + t_cruise)
-        for name, value in derived.items():
-            object.__setattr__(self, name, value)
+        self.peak, self.t_acc, self.t_dec, self.t_cruise = vp, t_acc, t_dec, t_cruise
+        self.duration = 0.0 if L == 0 else t_acc + t_cruise + t_dec
+        self.decel_start = t_acc + t_cruise  # when deceleration begins (where a CP motion hands over)
+
+    def __repr__(self) -> str:
+        return f"Trapezoid(distance={self.distance!r}, v={self.v!r}, a={self.a!r}, d={self.d!r})"
+
+    def __eq__(self, other):
+        if not isinstance(other, Trapezoid):
+            return NotImplemented
+        return (self.distance, self.v, self.a, self.d) == (other.distance, other.v, other.a, other.d)
+
+    def __hash__(self):
+        return hash((self.distance, self.v, self.a, self.d))
 
     def pos(self, t):
         t = np.minimum(np.maximum(np.asarray(t, dtype=np.float64), 0.0), self.duration)  # = np.clip
@@ -62,15 +66,25 @@ def normalised_ptp(delta, vmax, amax, dmax) -> Trapezoid:
     restrictive joint (the lead axis) sets each limit of s: v_s = min(vmax/|delta|), a_s, d_s likewise.
     """
     vs = as_ = ds = math.inf
-    for d, v, a, de in zip(np.asarray(delta, dtype=np.float64).tolist(), _floats(vmax), _floats(amax),
-                           _floats(dmax)):
+    # Python floats and plain comparisons (= min): a handful of joints, where numpy's per-call cost would dominate
+    for d, v, a, de in zip(_floats(delta), _floats(vmax), _floats(amax), _floats(dmax)):
         d = abs(d)
-        if d > 1e-12:  # moving (Python floats: a handful of joints, where numpy's per-call cost would dominate)
-            vs, as_, ds = min(vs, v / d), min(as_, a / d), min(ds, de / d)
+        if d > 1e-12:  # moving
+            x = v / d
+            if x < vs:
+                vs = x
+            x = a / d
+            if x < as_:
+                as_ = x
+            x = de / d
+            if x < ds:
+                ds = x
     if vs == math.inf:
         return Trapezoid(0.0, 1.0, 1.0, 1.0)
     return Trapezoid(1.0, vs, as_, ds)
 
 
 def _floats(x) -> list:
-    return x.tolist() if isinstance(x, np.ndarray) else x if isinstance(x, list) else [float(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return x.astype(np.float64, copy=False).tolist()
+    return x if isinstance(x, list) else [float(v) for v in x]

@@ -8,8 +8,9 @@ import math
 import numpy as np
 
 from ..errors import MotionError
-from .base import MotionRequest, Trajectory, check_joint_path, finish, joint_stopper, profile_samples
-from .kernels import ptp_samples
+from ..memo import remember
+from .base import MotionRequest, Trajectory, check_joint_path, joint_stopper, path_limits, profile_samples
+from .kernels import ptp_path
 from .profiles import normalised_ptp
 
 
@@ -24,33 +25,51 @@ def target_joints(req: MotionRequest, target) -> np.ndarray:
     return q[0]
 
 
+def ptp_limits(robot, speeds) -> tuple[list, list, list]:
+    """Each joint's speed, acceleration and deceleration limit (lists of floats) under ``Speed`` and ``Accel``
+    (% of the maximum); remembered per robot and values (every Go of a program asks the same)."""
+    key = (id(robot.vmax), id(robot.amax), speeds.speed, speeds.accel, speeds.decel)
+
+    def compute():
+        vmax, amax = robot.vmax.tolist(), robot.amax.tolist()
+        return ([v * speeds.speed / 100.0 for v in vmax], [a * speeds.accel / 100.0 for a in amax],
+                [a * speeds.decel / 100.0 for a in amax])
+
+    return remember(robot.__dict__.setdefault("_ptp_limit_cache", {}), key, compute)
+
+
 def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
-    """The PTP time law from ``req.q0`` to joints ``q1`` (checked against the joint range first)."""
-    k, err = check_joint_path(req.robot, req.q0, q1[None], req.dt, cp=False)
-    if err is not None:
-        raise err
-    r, sp = req.robot, req.speeds
-    delta = q1 - req.q0
-    vmax, amax = r.vmax.tolist(), r.amax.tolist()
-    prof = normalised_ptp(delta, [v * sp.speed / 100.0 for v in vmax], [a * sp.accel / 100.0 for a in amax],
-                          [a * sp.decel / 100.0 for a in amax])
-    t, s = profile_samples(prof, req.dt)
-    q = _interpolate(s, req.q0, q1, delta)
-    p0 = req.tcp_from_joints(req.q0)[:3, 3]
+    """The PTP time law from ``req.q0`` to joints ``q1`` (checked against the joint range first).
+
+    With the kernels on, the samples and their range check are one compiled call (``ptp_path``); a path that
+    is not clear, and every path with the kernels off, goes through the checks in their reference order."""
+    r, sp, dt, q0 = req.robot, req.speeds, req.dt, req.q0
+    delta = q1 - q0
+    prof = normalised_ptp(delta.tolist(), *ptp_limits(r, sp))
+    lo, hi = path_limits(r, dt)[:2]
+    path = ptp_path(prof, dt, q0, q1, lo, hi)
+    if path is not None and path[2]:
+        s, q, _ = path
+        error = None
+    else:
+        k, error = check_joint_path(r, q0, q1[None], dt, cp=False)
+        if error is not None:
+            raise error
+        t, s = profile_samples(prof, dt)
+        q = _interpolate(s, q0, q1, delta)
+        k, error = check_joint_path(r, q0, q, dt, cp=False)
+        q, s = q[:k], s[:k]
+    p0 = req.tcp_from_joints(q0)[:3, 3]
     p1 = req.tcp_from_joints(q1)[:3, 3]
     dx, dy, dz = (p1 - p0).tolist()
     chord = math.sqrt(dx * dx + dy * dy + dz * dz)
-    return finish(q, req.q0, r, req.dt, cp=False, duration=prof.duration, decel_start=prof.decel_start,
-                  progress=s.copy(), travel=s * chord, stop=joint_stopper(q, req.q0.copy(), r, sp, req.dt),
-                  length=chord)
+    return Trajectory(q=q, duration=prof.duration, decel_start=prof.decel_start, length=chord, error=error,
+                      progress=s, travel=s * chord, stop=joint_stopper(q, q0.copy(), r, sp, dt), q_start=q0, dt=dt)
 
 
 def _interpolate(s, q0, q1, delta):
     """Joint samples q0 + s delta (N, n), the last exactly q1 (q0 + (q1 - q0) may differ from q1 in the last
-    bit); s[-1] is set to 1. One compiled loop when the kernels are on (spel.native)."""
-    q = ptp_samples(s, q0, q1)
-    if q is not None:
-        return q
+    bit); s[-1] is set to 1 (the numpy reference of ``ptp_path``)."""
     if len(s):
         s[-1] = 1.0
     q = q0 + np.outer(s, delta)
