@@ -784,6 +784,48 @@ static int rows_clear(const double *q, Py_ssize_t n, Py_ssize_t m, const double 
     return 1;
 }
 
+/* ptp_profile(q0 (m,), q1 (m,), vmax (m,), amax (m,), dmax (m,)) -> (duration, distance, peak, t_acc, t_cruise,
+ * a, d, decel_start): normalised_ptp and the numbers of its Trapezoid, formula by formula (profiles.py): the lead
+ * axis sets each limit of s in [0, 1]; no joint moving more than 1e-12 gives the empty profile (0, 1, 1, 1). */
+static PyObject *k_ptp_profile(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    KERNEL_ENTRY("ptp_profile", 5, 5);
+    if (get_buf(args[0], &b[0], -1, 'd', 0, "q0") < 0) goto done;
+    Py_ssize_t m = b[0].view.len / 8;
+    static const char *names[] = {"q0", "q1", "vmax", "amax", "dmax"};
+    for (int i = 1; i < 5; i++)
+        if (get_buf(args[i], &b[i], m, 'd', 0, names[i]) < 0) goto done;
+    const double *q0 = D(b[0]), *q1 = D(b[1]), *vmax = D(b[2]), *amax = D(b[3]), *dmax = D(b[4]);
+    double vs = INFINITY, as = INFINITY, ds = INFINITY;
+    for (Py_ssize_t j = 0; j < m; j++) {
+        double dl = fabs(q1[j] - q0[j]);
+        if (dl > 1e-12) {
+            double x = vmax[j] / dl;
+            if (x < vs) vs = x;
+            x = amax[j] / dl;
+            if (x < as) as = x;
+            x = dmax[j] / dl;
+            if (x < ds) ds = x;
+        }
+    }
+    double L = 1.0, v = vs, a = as, d = ds;
+    if (vs == INFINITY) L = 0.0, v = a = d = 1.0;
+    if (!(v > 0 && a > 0 && d > 0)) {
+        PyErr_SetString(PyExc_ValueError, "ptp_profile: expected positive limits");
+        goto done;
+    }
+    double tri = sqrt(2.0 * L * a * d / (a + d));
+    double vp = tri < v ? tri : v; /* min(v, tri) */
+    double t_acc = vp / a, t_dec = vp / d;
+    double rest = L - vp * vp / (2.0 * a) - vp * vp / (2.0 * d);
+    if (0.0 > rest) rest = 0.0; /* max(rest, 0.0) */
+    double t_cruise = vp > 0 ? rest / vp : 0.0;
+    double duration = L == 0.0 ? 0.0 : t_acc + t_cruise + t_dec;
+    ret = Py_BuildValue("(dddddddd)", duration, L, vp, t_acc, t_cruise, a, d, t_acc + t_cruise);
+done:
+    release(b, 5);
+    return ret;
+}
+
 /* ptp_path(dt, duration, distance, peak, t_acc, t_cruise, a, d, q0 (m,), q1 (m,), lo (m,), hi (m,), s_out (n,),
  * q_out (n, m)) -> bool: a whole PTP path in one call. s_out: the normalised trapezoid's distance at each
  * sample (as trapezoid), the last set to 1; q_out: q0 + s (q1 - q0), the last exactly q1; returns whether every
@@ -905,6 +947,7 @@ static PyMethodDef methods[] = {
     {"numeric_ik", (PyCFunction)(void (*)(void))k_numeric_ik, METH_FASTCALL, "damped least squares IK, any chain"},
     {"xyzuvw", (PyCFunction)(void (*)(void))k_xyzuvw, METH_FASTCALL, "X, Y, Z, U, V, W of poses"},
     {"trapezoid", (PyCFunction)(void (*)(void))k_trapezoid, METH_FASTCALL, "trapezoid time law samples"},
+    {"ptp_profile", (PyCFunction)(void (*)(void))k_ptp_profile, METH_FASTCALL, "the normalised PTP time law"},
     {"ptp_path", (PyCFunction)(void (*)(void))k_ptp_path, METH_FASTCALL, "a whole PTP path, checked"},
     {"cp_poses", (PyCFunction)(void (*)(void))k_cp_poses, METH_FASTCALL, "CP path TCP and flange poses"},
     {"path_clear", (PyCFunction)(void (*)(void))k_path_clear, METH_FASTCALL, "joint path check, common case"},

@@ -159,10 +159,11 @@ class Controller:
         self.tick = 0  # last tick the robot state is recorded for
         self.clock = None  # callable -> the scheduler's tick, set by the interpreter side (Here during motion)
         self._line = 0
-        # future buffer: samples for ticks tick+1 ... (joints, line, motion index, ECP pose per motion)
+        # future buffer: samples for ticks tick+1 ... (joints); the line and motion index of all of them (a new
+        # motion, even one blended on the rest of the last, and a Till stop replace the whole buffer)
         self._fq = np.zeros((0, robot.n))
-        self._fline = np.zeros(0, np.int64)
-        self._fmotion = np.zeros(0, np.int64)
+        self._fline = 0
+        self._fmotion = 0
         #: planned TCP poses of the future samples (CP paths, not blended) and the (Tool, Base) they are in
         self._fpose: np.ndarray | None = None
         self._fpose_frames: tuple | None = None
@@ -409,21 +410,18 @@ class Controller:
         return len(self._fq)
 
     def _play(self, n: int):
-        """Record the first ``n`` future samples (grouped by line and motion) and make the last one current."""
+        """Record the first ``n`` future samples (all of one line and motion) and make the last one current."""
         if n <= 0:
             return
-        q, lines, mot = self._fq[:n], self._fline[:n], self._fmotion[:n]
+        q = self._fq[:n]
         if self.trace is not None:
-            cut = (np.nonzero((np.diff(lines) != 0) | (np.diff(mot) != 0))[0] + 1).tolist()
-            for a, b in zip([0] + cut, cut + [n]):
-                ticks = np.arange(self.tick + 1 + a, self.tick + 1 + b)
-                m = int(mot[a])
-                self.trace.append(ticks, int(lines[a]), q[a:b], self._future_pose_columns(q, a, b),
-                                  self._trace_context(m, self._ecp_of_motion.get(m)))
+            m = self._fmotion
+            self.trace.append(np.arange(self.tick + 1, self.tick + 1 + n), self._fline, q,
+                              self._future_pose_columns(q, 0, n), self._trace_context(m, self._ecp_of_motion.get(m)))
         self._q_prev = q[-2].copy() if n >= 2 else self.q.copy()
         self.q = q[-1].copy()
         self.tick += n
-        self._fq, self._fline, self._fmotion = self._fq[n:], self._fline[n:], self._fmotion[n:]
+        self._fq = self._fq[n:]
         if self._fpose is not None:
             self._fpose = self._fpose[n:]
 
@@ -518,8 +516,7 @@ class Controller:
         keep_poses = self.trace is not None and not blend and traj.tcp is not None and len(traj.tcp) == n
         self._fpose = traj.tcp if keep_poses else None
         self._fpose_frames = (self.tool_pose.copy(), self.base.copy()) if keep_poses else None
-        self._fline = np.full(n, int(line), np.int64)
-        self._fmotion = np.full(n, index, np.int64)
+        self._fline, self._fmotion = int(line), index
         self.motions.append(MotionRecord(line, command, now_tick, n, traj.length, traj.duration))
         early = cp or self.cp_on or command == "pass"  # Pass: the next statement runs before the last point
         handover = traj.handover if early and traj.error is None else n
@@ -566,8 +563,7 @@ class Controller:
         tail = np.asarray(tail, dtype=np.float64).reshape(-1, self.robot.n)
         self._fq = tail
         self._fpose = None
-        self._fline = np.full(len(tail), run.line, np.int64)
-        self._fmotion = np.full(len(tail), run.index, np.int64)
+        self._fline, self._fmotion = run.line, run.index
         run.ticks = self.tick - run.start_tick + len(tail)
         run.handover = run.ticks
         run.error = None  # a refusal further along the path is never reached

@@ -154,3 +154,33 @@ def test_pagl_honours_the_base_as_go_does():
     j1, j2 = (float(v) for v in before.split())
     assert j2 == pytest.approx(-54.9004, abs=1e-4) and j1 == pytest.approx(30.7535, abs=1e-4)
     assert [float(v) for v in after.split()] == pytest.approx([j1, j2], abs=1e-9)
+
+
+def test_xy_with_literal_coordinates_is_computed_once_and_others_every_time():
+    """``XY`` of literals is evaluated once per syntax node (a point is a value); XY of a variable follows the
+    variable; a wrong literal call is refused every time it runs (nothing is kept for it)."""
+    src = """Function main
+    Integer i
+    Real x
+    For i = 1 To 3
+        x = i * 10
+        P1 = XY(300, -100, 350, 0, 0, 180)
+        P2 = XY(x, -x, 350, 0, 0, 180)
+        Print CX(P1), " ", CY(P1), " ", CX(P2), " ", CY(P2)
+    Next
+    OnErr GoTo bad
+    For i = 1 To 2
+        P3 = XY(1, 2, 3)
+    Next
+    Exit Function
+bad:
+    Print "error ", Err
+    EResume Next
+Fend
+"""
+    out, _, interp = run_source(src)
+    lines = [ln.split() for ln in out.splitlines()]
+    assert lines[:3] == [["300", "-100", str(x), str(-x)] for x in (10, 20, 30)]
+    assert lines[3:] == [["error", "2264"], ["error", "2264"]]
+    literal = [hit for hit in interp._folded.values() if hit[2]]
+    assert len(literal) == 1 and literal[0][1].coords == (300.0, -100.0, 350.0, 0.0, 0.0, 180.0)

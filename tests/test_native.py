@@ -74,7 +74,7 @@ def test_wrappers_run_when_on_and_step_aside_when_off():
              lambda: kk.scara(g.fk(np.zeros((2, 4))), np.zeros(4), g.solver._kernel_consts, 1, 1, 11, lo[:4], hi[:4]),
              lambda: kk.numeric_ik(T, Q[0], r._fk_kernel_args, lo, hi, 1e-10, 1e-6, 200),
              lambda: mk.trapezoid_samples(Trapezoid(1.0, 1.0, 1.0, 1.0), 0.1),
-             lambda: mk.ptp_path(Trapezoid(1.0, 1.0, 1.0, 1.0), 0.1, Q[0], Q[1], lo, hi),
+             lambda: mk.ptp_plan(Q[0], Q[1], (np.ones(6),) * 3, 0.1, lo, hi),
              lambda: mk.joint_path_clear(Q, Q[0], lo, hi, np.full(6, 99.0), True)]
     assert all(on is not None and off is None for on, off in map(both, calls))
 
@@ -337,9 +337,10 @@ def _plan(req, q1):
 
 @pytest.mark.parametrize("rid", ["cx4", "gx8"])
 def test_ptp_paths(rid):
-    """plan_joint_move (ptp_path: time law, interpolation and range check in one call) vs the numpy sequence on
+    """plan_joint_move (ptp_plan: time law, interpolation and range check compiled) vs the numpy sequence on
     random moves inside the range, a target outside it (4001 raised before any sample), a start outside it (the
-    path cut at its first sample outside) and no move at all: the same samples, fractions, times and errors."""
+    path cut at its first sample outside) and no move at all: the same samples, fractions and errors, and the
+    time law's duration and deceleration start to the bit (the same float operations in the same order)."""
     r = load_robot(rid)
     rng = np.random.default_rng(7)
     lo, hi = r.range[:, 0], r.range[:, 1]
@@ -469,6 +470,8 @@ def test_bad_buffers_raise():
              (k.ptp_path, (*tp, q[0], q[1], lo, hi, o(5)), o(5, 5)), (k.ptp_path, (*tp, q[0], q[1], lo[:5], hi, o(5)),
                                                                    o(5, 6)),
              (k.ptp_path, (*tp, q[0], q[1], lo, hi, o(5, dtype=np.int64)), o(5, 6)),  # int64 fractions
+             (k.ptp_profile, (q[0], q[1], lo, hi), lo[:5]), (k.ptp_profile, (q[0], q[1], lo, hi), np.arange(6)),
+             (k.ptp_profile, (q[0], np.ones(6), -np.abs(lo), hi), hi),  # a negative speed limit
              (k.trapezoid, (0.01, 1.0, 1.0, 1.0, 0.5, 0.0, 2.0, 2.0, o(100)), o(99)),
              (k.xyzuvw, (F, 1e-9), o(4, 6)), (k.sw_path, (F, q[0], c[:-1], 1, 1, 1, 63), o(3, 6)),
              (k.sw_target, (F, q[0], c, 1, 1, 1, 0, 0, 0, 0, lo[:5], hi, 63), o(3, 6)),

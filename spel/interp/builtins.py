@@ -26,8 +26,14 @@ CONSTANTS = {
 }
 
 
-def values_fn(*names, n: tuple[int, int] | None = None):
-    """Register ``f(interp, *values)`` under ``names``, checking the argument count ``n = (min, max)``."""
+#: Functions whose value depends on their argument values alone and is immutable (a Point is a value): a call
+#: with literal arguments is evaluated once per syntax node (Interpreter.eval_call).
+PURE_FUNCTIONS: set[str] = set()
+
+
+def values_fn(*names, n: tuple[int, int] | None = None, pure: bool = False):
+    """Register ``f(interp, *values)`` under ``names``, checking the argument count ``n = (min, max)``; ``pure``:
+    the value depends on the argument values alone (:data:`PURE_FUNCTIONS`)."""
 
     def deco(f):
         def entry(interp, args, frame, node):
@@ -38,6 +44,8 @@ def values_fn(*names, n: tuple[int, int] | None = None):
 
         for name in names:
             FUNCTIONS[name] = entry
+            if pure:
+                PURE_FUNCTIONS.add(name)
         return f
 
     return deco
@@ -400,7 +408,7 @@ def _errmsg(interp, number, lang=0):
 
 
 # ---- points ----------------------------------------------------------------------------------------------------
-@values_fn("xy", n=(4, 6))
+@values_fn("xy", n=(4, 6), pure=True)
 def _xy(interp, *coords):
     return Point.xy([num(c) for c in coords])
 

@@ -25,7 +25,7 @@ from .control import (ControlFlow, ExitDo, ExitFor, ExitFunction, GotoSignal, Re
                       TaskQuit)
 from . import motion_stmt
 from . import robot_commands  # noqa: F401 - registers the robot commands and functions
-from .builtins import CONSTANTS, FUNCTIONS, assign_call
+from .builtins import CONSTANTS, FUNCTIONS, PURE_FUNCTIONS, assign_call
 from .commands import (COMMANDS, close_all_files, input_statement, port_write, spawn_function, wait_statement,
                        xqt_statement)
 from .limits import array_bound, check_array_size
@@ -34,6 +34,8 @@ from .scheduler import NEVER, Scheduler, Task, start_thread
 
 MAX_CALL_DEPTH = 256
 PYTHON_RECURSION_LIMIT = 20000
+#: Pure calls with literal arguments remembered (Interpreter._pure_call) before the table is emptied.
+FOLDED_SIZE = 256
 if sys.getrecursionlimit() < PYTHON_RECURSION_LIMIT:  # MAX_CALL_DEPTH SPEL+ calls need ~12 Python frames each
     sys.setrecursionlimit(PYTHON_RECURSION_LIMIT)
 _POINT_NAME = __import__("re").compile(r"^p(\d+)$", __import__("re").I)
@@ -140,6 +142,7 @@ class Interpreter:
         self.base_dir = None  # the folder file names (LoadPoints, WOpen...) are relative to (None: the cwd)
         self.functions = FUNCTIONS
         self.commands = COMMANDS
+        self._folded: dict[int, tuple] = {}  # id(Call node) -> (node, value, literal): Interpreter._pure_call
         self._exec = {
             A.Assign: self.exec_assign, A.Command: self.exec_command, A.Motion: self.exec_motion,
             A.If: self.exec_if, A.For: self.exec_for, A.DoLoop: self.exec_do, A.Select: self.exec_select,
@@ -749,6 +752,8 @@ class Interpreter:
             return self.call_function(fn, e.args, frame, e.span)
         entry = self.functions.get(key)
         if entry is not None:
+            if key in PURE_FUNCTIONS:
+                return self._pure_call(entry, e, frame)
             return entry(self, e.args, frame, e)
         if key in AXES or key in TOOL_AXES:
             if len(e.args) != 1:
@@ -758,6 +763,18 @@ class Interpreter:
             raise SpelRuntimeError(2241, f"{e.name} is not an array")
         self._not_declared_dll(e.name)
         raise SpelRuntimeError(3002, f"{e.name} is not a function or array")
+
+    def _pure_call(self, entry, e: A.Call, frame):
+        """A pure function's call (``XY(300, 0, 350, 0, 0, 180)``): with literal arguments its value is computed
+        once per node and kept (the node is held with it, so its id cannot be reused while the entry lives)."""
+        hit = self._folded.get(id(e))
+        if hit is not None and hit[0] is e:
+            return hit[1] if hit[2] else entry(self, e.args, frame, e)
+        value = entry(self, e.args, frame, e)
+        if len(self._folded) >= FOLDED_SIZE:
+            self._folded.clear()
+        self._folded[id(e)] = (e, value, all(_is_literal(a) for a in e.args))
+        return value
 
     def _not_declared_dll(self, name: str):
         d = self.declared.get(name.lower())
@@ -923,6 +940,13 @@ class Interpreter:
             raise SpelRuntimeError(2222, f"Local {n} is not defined")
         T = inv_pose(self.ctl.locals[n]) @ self.ctl.pose_in_base(p)
         return replace(p.with_pose(T), local=n)
+
+
+def _is_literal(e) -> bool:
+    """A number or string literal, or a sign before one (``-100``)."""
+    while isinstance(e, A.UnOp) and e.op in ("-", "+"):
+        e = e.operand
+    return isinstance(e, (A.Num, A.Str))
 
 
 def _type_of(value) -> str:

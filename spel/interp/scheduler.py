@@ -133,7 +133,8 @@ class Scheduler:
     def _candidate(self) -> tuple[Task | None, float]:
         """The task to run next and the tick it may run at (NEVER if none can)."""
         best, best_key = None, (NEVER, 0)
-        for t in sorted(self.tasks.values(), key=lambda t: t.number):
+        tasks = self.tasks.values()
+        for t in (tasks if len(tasks) == 1 else sorted(tasks, key=lambda t: t.number)):
             if t.halted and not t.quit:
                 continue
             if t.state == "ready":

@@ -51,10 +51,14 @@ class Config:
     j6f: int | None = None
 
     def merged(self, other: "Config") -> "Config":
-        """This config with its unset fields taken from ``other``."""
-        return Config(*(a if a is not None else b for a, b in zip(
-            (self.hand, self.elbow, self.wrist, self.j4f, self.j6f),
-            (other.hand, other.elbow, other.wrist, other.j4f, other.j6f))))
+        """This config with its unset fields taken from ``other`` (``other`` itself when none is set: configs
+        are values)."""
+        h, e, w, j4, j6 = self.hand, self.elbow, self.wrist, self.j4f, self.j6f
+        if h is None and e is None and w is None and j4 is None and j6 is None:
+            return other
+        return Config(h if h is not None else other.hand, e if e is not None else other.elbow,
+                      w if w is not None else other.wrist, j4 if j4 is not None else other.j4f,
+                      j6 if j6 is not None else other.j6f)
 
     def flags_text(self) -> str:
         parts = [f"/{f}" for f in (self.hand, self.elbow, self.wrist) if f]
@@ -63,6 +67,10 @@ class Config:
         if self.j6f:
             parts.append(f"/J6F{self.j6f}")
         return " ".join(parts)
+
+
+#: A configuration with no flag given.
+NO_FLAGS = Config()
 
 
 def nearest_turn(angle, ref, lo, hi):
@@ -302,7 +310,7 @@ class SphericalWristSolver(Solver):
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
         q_ref = np.asarray(q_ref, dtype=np.float64)
-        cfg = (config or Config()).merged(self.config_of_cached(q_ref))
+        cfg = (config or NO_FLAGS).merged(self.config_of_cached(q_ref))
         if not path and self._principal_arm is not None:
             lo, hi = self._range_cols
             q = spherical_wrist_target(T, q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
@@ -502,7 +510,7 @@ class ScaraSolver(Solver):
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
         q_ref = np.asarray(q_ref, dtype=np.float64)
-        cfg = (config or Config()).merged(self.config_of_cached(q_ref))
+        cfg = (config or NO_FLAGS).merged(self.config_of_cached(q_ref))
         lo, hi = self._range_cols
         q = scara(T, q_ref, self._kernel_consts, cfg.hand == "L", path, self._revolute_mask, lo, hi)
         if q is not None:  # the same formulas in one compiled loop (spel.native)

@@ -35,20 +35,22 @@ def trapezoid_samples(prof, dt: float):
     return t, x
 
 
-def ptp_path(prof, dt: float, q0, q1, lo, hi):
-    """A whole PTP path in one compiled call: (s, q, clear) with s (N,) the normalised profile ``prof`` at the
-    sample instants (``trapezoid_samples``' distances, the last set to 1), q (N, n) = q0 + s (q1 - q0), the last
-    exactly q1, and ``clear`` whether every sample is inside [lo, hi] (``joint_path_clear`` of a PTP path).
-    lo, hi: contiguous float64 (n,). None when the kernels are off."""
+def ptp_plan(q0, q1, limits, dt: float, lo, hi):
+    """A whole PTP path in two compiled calls: (s, q, duration, decel_start, clear). The time law is
+    ``normalised_ptp(q1 - q0, *limits)`` (its duration and deceleration start, s); s (N,) its distance at the
+    sample instants (``trapezoid_samples``), the last set to 1; q (N, n) = q0 + s (q1 - q0), the last exactly q1;
+    ``clear``: every sample inside [lo, hi] (``joint_path_clear`` of a PTP path). ``limits``: each joint's
+    (speed, acceleration, deceleration) limit, and lo, hi: contiguous float64 (n,). None when the kernels are
+    off."""
     k = native.kernels()
     if k is None:
         return None
     q0, q1 = np.ascontiguousarray(q0, dtype=np.float64), np.ascontiguousarray(q1, dtype=np.float64)
-    n = sample_count(prof.duration, dt)
+    prof = k.ptp_profile(q0, q1, *limits)  # (duration, distance, peak, t_acc, t_cruise, a, d, decel_start)
+    n = sample_count(prof[0], dt)
     s, q = np.empty(n), np.empty((n, len(q0)))
-    clear = k.ptp_path(dt, prof.duration, prof.distance, prof.peak, prof.t_acc, prof.t_cruise, prof.a, prof.d,
-                       q0, q1, lo, hi, s, q)
-    return s, q, clear
+    clear = k.ptp_path(dt, *prof[:7], q0, q1, lo, hi, s, q)
+    return s, q, prof[0], prof[7], clear
 
 
 def cp_poses(P, s, slerp, ecp, end, inv_tool, base):

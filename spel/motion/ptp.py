@@ -10,7 +10,7 @@ import numpy as np
 from ..errors import MotionError
 from ..memo import remember
 from .base import MotionRequest, Trajectory, check_joint_path, joint_stopper, path_limits, profile_samples
-from .kernels import ptp_path
+from .kernels import ptp_plan
 from .profiles import normalised_ptp
 
 
@@ -25,15 +25,18 @@ def target_joints(req: MotionRequest, target) -> np.ndarray:
     return q[0]
 
 
-def ptp_limits(robot, speeds) -> tuple[list, list, list]:
-    """Each joint's speed, acceleration and deceleration limit (lists of floats) under ``Speed`` and ``Accel``
+def ptp_limits(robot, speeds) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each joint's speed, acceleration and deceleration limit (read-only arrays) under ``Speed`` and ``Accel``
     (% of the maximum); remembered per robot and values (every Go of a program asks the same)."""
     key = (id(robot.vmax), id(robot.amax), speeds.speed, speeds.accel, speeds.decel)
 
     def compute():
         vmax, amax = robot.vmax.tolist(), robot.amax.tolist()
-        return ([v * speeds.speed / 100.0 for v in vmax], [a * speeds.accel / 100.0 for a in amax],
-                [a * speeds.decel / 100.0 for a in amax])
+        out = (np.array([v * speeds.speed / 100.0 for v in vmax]), np.array([a * speeds.accel / 100.0 for a in amax]),
+               np.array([a * speeds.decel / 100.0 for a in amax]))
+        for x in out:
+            x.flags.writeable = False
+        return out
 
     return remember(robot.__dict__.setdefault("_ptp_limit_cache", {}), key, compute)
 
@@ -41,17 +44,19 @@ def ptp_limits(robot, speeds) -> tuple[list, list, list]:
 def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
     """The PTP time law from ``req.q0`` to joints ``q1`` (checked against the joint range first).
 
-    With the kernels on, the samples and their range check are one compiled call (``ptp_path``); a path that
-    is not clear, and every path with the kernels off, goes through the checks in their reference order."""
+    With the kernels on, the time law, the samples and their range check are compiled (``ptp_plan``); a path
+    that is not clear, and every path with the kernels off, goes through the checks in their reference order."""
     r, sp, dt, q0 = req.robot, req.speeds, req.dt, req.q0
-    delta = q1 - q0
-    prof = normalised_ptp(delta.tolist(), *ptp_limits(r, sp))
+    limits = ptp_limits(r, sp)
     lo, hi = path_limits(r, dt)[:2]
-    path = ptp_path(prof, dt, q0, q1, lo, hi)
-    if path is not None and path[2]:
-        s, q, _ = path
+    plan = ptp_plan(q0, q1, limits, dt, lo, hi)
+    if plan is not None and plan[4]:
+        s, q, duration, decel_start, _ = plan
         error = None
     else:
+        delta = q1 - q0
+        prof = normalised_ptp(delta, *limits)
+        duration, decel_start = prof.duration, prof.decel_start
         k, error = check_joint_path(r, q0, q1[None], dt, cp=False)
         if error is not None:
             raise error
@@ -63,13 +68,13 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
     p1 = req.tcp_from_joints(q1)[:3, 3]
     dx, dy, dz = (p1 - p0).tolist()
     chord = math.sqrt(dx * dx + dy * dy + dz * dz)
-    return Trajectory(q=q, duration=prof.duration, decel_start=prof.decel_start, length=chord, error=error,
-                      progress=s, travel=s * chord, stop=joint_stopper(q, q0.copy(), r, sp, dt), q_start=q0, dt=dt)
+    return Trajectory(q=q, duration=duration, decel_start=decel_start, length=chord, error=error, progress=s,
+                      travel=s * chord, stop=joint_stopper(q, q0.copy(), r, sp, dt), q_start=q0, dt=dt)
 
 
 def _interpolate(s, q0, q1, delta):
     """Joint samples q0 + s delta (N, n), the last exactly q1 (q0 + (q1 - q0) may differ from q1 in the last
-    bit); s[-1] is set to 1 (the numpy reference of ``ptp_path``)."""
+    bit); s[-1] is set to 1 (the numpy reference of ``ptp_plan``)."""
     if len(s):
         s[-1] = 1.0
     q = q0 + np.outer(s, delta)
