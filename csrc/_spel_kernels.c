@@ -298,7 +298,7 @@ static double turn_with_flag_one(double angle, long flag, int which, double lo, 
 /* sw_target(T (n,4,4), q_ref (6,), c, hand_r, elbow_a, wrist_nf, j4f, has_j4f, j6f, has_j6f, lo (6,), hi (6,),
  * revolute_mask, out (n,6)): target poses, each on its own (not a path): every revolute joint on the turn nearest
  * q_ref inside its range, J4/J6 on the turn their flag asks when given (SphericalWristSolver._solve_one, and
- * _solve_block off a path). */
+ * _solve_block off a path). Returns the number of rows without a solution (with a NaN). */
 static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     KERNEL_ENTRY("sw_target", 14, 6);
     Py_ssize_t n;
@@ -330,7 +330,17 @@ static PyObject *k_sw_target(PyObject *self, PyObject *const *args, Py_ssize_t n
         }
     }
     Py_END_ALLOW_THREADS
-    KERNEL_EXIT_NONE(6);
+    Py_ssize_t bad = 0; /* rows with a NaN: no solution */
+    for (Py_ssize_t k = 0; k < n; k++)
+        for (int j = 0; j < 6; j++)
+            if (isnan(out[6 * k + j])) {
+                bad++;
+                break;
+            }
+    ret = PyLong_FromSsize_t(bad);
+done:
+    release(b, 6);
+    return ret;
 }
 
 /* ---- SCARA IK ----------------------------------------------------------------------------------------- */

@@ -313,13 +313,14 @@ class SphericalWristSolver(Solver):
         cfg = (config or NO_FLAGS).merged(self.config_of_cached(q_ref))
         if not path and self._principal_arm is not None:
             lo, hi = self._range_cols
-            q = spherical_wrist_target(T, q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
-                                       cfg.wrist == "NF", None if config is None else config.j4f,
-                                       None if config is None else config.j6f, lo, hi, self._revolute_mask)
+            solved = spherical_wrist_target(T, q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",
+                                            cfg.wrist == "NF", None if config is None else config.j4f,
+                                            None if config is None else config.j6f, lo, hi, self._revolute_mask)
             # (the formulas of _solve_one compiled, spel.native; None when the kernels are off)
-            if q is None and len(T) == 1:
+            if solved is not None:
+                return solved
+            if len(T) == 1:
                 q = np.array([self._solve_one(T[0], q_ref, cfg, config)])
-            if q is not None:
                 return q, ~np.isnan(q).any(axis=1)
         if path and self._principal_arm is not None:
             q = spherical_wrist_path(T, q_ref, self._kernel_consts, cfg.hand == "R", cfg.elbow == "A",

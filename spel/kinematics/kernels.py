@@ -40,17 +40,18 @@ def spherical_wrist_path(F, q_ref, consts, hand_r: bool, elbow_a: bool, wrist_nf
 
 def spherical_wrist_target(T, q_ref, consts, hand_r: bool, elbow_a: bool, wrist_nf: bool, j4f, j6f, lo, hi,
                            revolute_mask: int):
-    """Joints (N, 6) in degrees of flange poses T (N, 4, 4), each a target on its own (not a path), on one
-    branch: each revolute joint on the turn nearest ``q_ref`` inside [lo, hi], J4 / J6 on the turn their flag
-    asks when ``j4f`` / ``j6f`` is not None. None when the kernels are off."""
+    """(q, ok): joints (N, 6) in degrees of flange poses T (N, 4, 4), each a target on its own (not a path), on
+    one branch: each revolute joint on the turn nearest ``q_ref`` inside [lo, hi], J4 / J6 on the turn their flag
+    asks when ``j4f`` / ``j6f`` is not None; ok (N,): the rows with a solution (no NaN). None when the kernels
+    are off."""
     k = native.kernels()
     if k is None:
         return None
     T = np.ascontiguousarray(T, dtype=np.float64)
     out = np.empty((len(T), 6))
-    k.sw_target(T, np.ascontiguousarray(q_ref, dtype=np.float64), consts, hand_r, elbow_a, wrist_nf, j4f or 0,
-                j4f is not None, j6f or 0, j6f is not None, lo, hi, revolute_mask, out)
-    return out
+    bad = k.sw_target(T, np.ascontiguousarray(q_ref, dtype=np.float64), consts, hand_r, elbow_a, wrist_nf, j4f or 0,
+                      j4f is not None, j6f or 0, j6f is not None, lo, hi, revolute_mask, out)
+    return out, (np.ones(len(out), bool) if bad == 0 else ~np.isnan(out).any(axis=1))
 
 
 def scara(T, q_ref, consts, hand_l: bool, path: bool, revolute_mask: int, lo, hi):

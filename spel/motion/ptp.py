@@ -64,9 +64,8 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
         q = _interpolate(s, q0, q1, delta)
         k, error = check_joint_path(r, q0, q, dt, cp=False)
         q, s = q[:k], s[:k]
-    p0 = req.tcp_from_joints(q0)[:3, 3]
-    p1 = req.tcp_from_joints(q1)[:3, 3]
-    dx, dy, dz = (p1 - p0).tolist()
+    (x0, y0, z0), (x1, y1, z1) = req.tcp_position(q0), req.tcp_position(q1)
+    dx, dy, dz = x1 - x0, y1 - y0, z1 - z0
     chord = math.sqrt(dx * dx + dy * dy + dz * dz)
     return Trajectory(q=q, duration=duration, decel_start=decel_start, length=chord, error=error, progress=s,
                       travel=s * chord, stop=joint_stopper(q, q0.copy(), r, sp, dt), q_start=q0, dt=dt)
