@@ -25,8 +25,11 @@ _FORBIDDEN = {A.CallStmt: 2303, A.Xqt: 2304}
 
 def _clock(interp):
     """The controller reads the clock of the interpreter that last started a motion (Here during motion)."""
-    sched = interp.sched
-    interp.ctl.clock = lambda: sched.tick
+    clock = interp.__dict__.get("_motion_clock")
+    if clock is None:
+        sched = interp.sched
+        clock = interp._motion_clock = lambda: sched.tick
+    interp.ctl.clock = clock
 
 
 def _condition(interp, frame, expr, default):

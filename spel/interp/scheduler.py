@@ -118,6 +118,15 @@ class Scheduler:
 
     def sleep_until(self, tick: int):
         me = self.current
+        if len(self.tasks) == 1 and self.failure is None and not me.quit and not me.halted:
+            # alone: no other task can run in between, so the clock jumps to ``tick`` (what _pass_on does
+            # with one task, without its search)
+            me.wake, me.cond, me.timed_out = tick, None, False
+            if tick > self.tick:
+                if tick > self.max_ticks:
+                    raise SpelRuntimeError(2990, f"simulated time limit reached ({self.max_ticks * self.dt:g} s)")
+                self._advance_clock(int(tick))
+            return
         me.wake, me.cond, me.state = tick, None, "waiting"
         self._pass_on(me, waiting=True)
 
