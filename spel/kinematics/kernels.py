@@ -51,7 +51,11 @@ def spherical_wrist_target(T, q_ref, consts, hand_r: bool, elbow_a: bool, wrist_
     out = np.empty((len(T), 6))
     bad = k.sw_target(T, np.ascontiguousarray(q_ref, dtype=np.float64), consts, hand_r, elbow_a, wrist_nf, j4f or 0,
                       j4f is not None, j6f or 0, j6f is not None, lo, hi, revolute_mask, out)
-    return out, (np.ones(len(out), bool) if bad == 0 else ~np.isnan(out).any(axis=1))
+    if bad:
+        return out, ~np.isnan(out).any(axis=1)
+    ok = np.empty(len(out), bool)
+    ok.fill(True)  # (np.ones costs a microsecond more: one target per Go)
+    return out, ok
 
 
 def scara(T, q_ref, consts, hand_l: bool, path: bool, revolute_mask: int, lo, hi):
