@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .errors import MotionError, SpelRuntimeError
+from .kinematics.check import mismatch, sparse_indices
 from .kinematics.frames import inv_pose, pose_from_xyzuvw, xyzuvw_from_pose
 from .kinematics.ik import Config
 from .motion import BLEND_KIND, ECP_COMMANDS, PLANNERS, MotionRequest, Speeds, Target
@@ -121,9 +122,11 @@ class MotionRun:
 
 
 class Controller:
-    def __init__(self, robot, dt: float = 0.001, record: bool = True):
+    def __init__(self, robot, dt: float = 0.001, record: bool = True, verify: int = 0):
         self.robot = robot
         self.dt = dt
+        #: ``--verify``: check every n-th planned sample (and each motion's end) with Pinocchio (0: off)
+        self.verify_every = int(verify)
         self.q = robot.home.astype(np.float64).copy()
         self.motor = False
         self.power_high = False
@@ -498,6 +501,8 @@ class Controller:
                             limz=self.limz if limz is None else float(limz), arch=arch_d,
                             keep_config=command in RELATIVE, **extra)
         traj = planner(req)
+        if self.verify_every:
+            self._verify(req, traj)
         index = len(self.motions) + 1
         self._ecp_of_motion[index] = ecp_pose
         n = traj.ticks
@@ -526,6 +531,27 @@ class Controller:
         self.js = False
         self.tillon = False
         return run
+
+    def _verify(self, req: MotionRequest, traj):
+        """``--verify``: Pinocchio's FK of every ``verify_every``-th sample and the last against the TCP poses they
+        were solved for (CP paths); without planned poses, the last sample of a motion that ended against its
+        target's pose. A difference beyond ``kinematics.check``'s tolerance is error 2993."""
+        n = traj.ticks
+        if traj.tcp is not None and len(traj.tcp) == n:
+            rows = sparse_indices(n, self.verify_every)
+            want = traj.tcp[rows]
+        else:
+            last = req.targets[-1] if req.targets else None
+            if n == 0 or traj.error is not None or last is None or last.pose is None:
+                return
+            rows, want = [n - 1], np.asarray(last.pose)[None]
+        if not rows:
+            return
+        bad = mismatch(self.robot, traj.q[rows], want, self.tool_pose, None if self._base_identity else self.base)
+        if bad is not None:
+            dp, da, i = bad
+            raise MotionError(2993, f"kinematics check failed at sample {rows[i] + 1} of {n}: the joints' FK is "
+                                    f"{dp:.3g} mm and {da:.3g} deg from the pose they were solved for")
 
     def stop_run(self, run: MotionRun, at_tick: int):
         """Till: decelerate the motion to a stop from the sample at ``at_tick``; the rest is dropped."""

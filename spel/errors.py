@@ -82,6 +82,7 @@ ERRORS: dict[int, tuple[str, str]] = {
     2990: ("project", "Simulated time limit reached (spel run --max-time)"),
     2991: ("project", "Statement limit reached (spel run --max-steps)"),
     2992: ("project", "Array has more elements than its kind allows (local 2000, Global Preserve 4000, Global 100000)"),
+    2993: ("project", "Kinematics check failed: planned joints do not reach their pose (spel run --verify)"),
     # 3000s: build (compile) errors
     3000: ("project", "Syntax error"),
     3001: ("project", "Block structure error"),

@@ -19,10 +19,11 @@ PROGRAMS = ROOT / "programs"
 
 
 def run_source(src: str, robot: str = "cx4", dt: float = 0.001, points: str | None = None, inp: str = "",
-               function: str = "main", **limits):
-    """Run SPEL+ source; returns (stdout text, controller, interpreter)."""
+               function: str = "main", verify: int = 0, **limits):
+    """Run SPEL+ source; returns (stdout text, controller, interpreter). ``verify``: the controller's
+    ``--verify`` (check every n-th planned sample with Pinocchio; 0 off)."""
     module = parse_text(src, "test.prg")
-    ctl = Controller(load_robot(robot), dt=dt)
+    ctl = Controller(load_robot(robot), dt=dt, verify=verify)
     if points:
         ctl.load_points(parse_pts(points))
     out = io.StringIO()

@@ -18,6 +18,9 @@ def add_run_options(p):
     p.add_argument("--realtime", action="store_true", help="pace the simulated clock to wall time")
     p.add_argument("--input", action="append", default=[], metavar="BIT=VALUE", type=_input_spec,
                    help="set a standard input bit before the run (repeatable), e.g. --input 8=1")
+    p.add_argument("--verify", nargs="?", type=_every, const=50, default=0, metavar="N",
+                   help="check every N-th planned sample and each motion's end against Pinocchio's forward "
+                        "kinematics (N 50 when not given; a mismatch is error 2993)")
 
 
 def open_run_session(args, **io):
@@ -27,6 +30,7 @@ def open_run_session(args, **io):
     session = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt, max_time=args.max_time,
                            max_steps=args.max_steps, realtime=args.realtime, **io)
     session.controller.inputs.update(dict(args.input))
+    session.controller.verify_every = getattr(args, "verify", 0) or 0
     return session
 
 
@@ -61,6 +65,19 @@ def _limit(text):
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not value > 0:
         raise argparse.ArgumentTypeError(f"{text!r}: the limit must be greater than 0")
+    return value
+
+
+def _every(text):
+    """A whole number of samples >= 1."""
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: N must be at least 1")
     return value
 
 
