@@ -69,7 +69,8 @@ class MotionParams:
 
 @dataclass
 class MotionRecord:
-    """What one motion did, for reports: line, command, start/end tick, path length, duration."""
+    """What one motion did, for reports: line, command, start/end tick, path length, duration, and the source
+    file of its statement ("" when not known)."""
 
     line: int
     command: str
@@ -77,6 +78,7 @@ class MotionRecord:
     ticks: int
     length: float
     duration: float
+    file: str = ""
 
 
 @dataclass
@@ -459,7 +461,7 @@ class Controller:
             return 0
         return 0 if BLEND_KIND.get(command) == BLEND_KIND.get(self.last_run.command, "ptp") else len(self._fq)
 
-    def motion(self, command: str, targets: list, *, line: int, now_tick: int, ecp: bool = False,
+    def motion(self, command: str, targets: list, *, line: int, now_tick: int, file: str = "", ecp: bool = False,
                rot: bool = False, cp: bool = False, limz: float | None = None, arch: int | None = None,
                ecp_number: int | None = None, ljm: int | None = None, curve: CurveDef | None = None) -> MotionRun:
         """Start one motion at ``now_tick`` and return it (its samples play as the clock advances).
@@ -522,7 +524,7 @@ class Controller:
         self._fpose = traj.tcp if keep_poses else None
         self._fpose_frames = (self.tool_pose.copy(), self.base.copy()) if keep_poses else None
         self._fline, self._fmotion = int(line), index
-        self.motions.append(MotionRecord(line, command, now_tick, n, traj.length, traj.duration))
+        self.motions.append(MotionRecord(line, command, now_tick, n, traj.length, traj.duration, file))
         early = cp or self.cp_on or command == "pass"  # Pass: the next statement runs before the last point
         handover = traj.handover if early and traj.error is None else n
         run = MotionRun(command, line, now_tick, traj, n, min(max(handover, 1 if n else 0), n), traj.error, index,

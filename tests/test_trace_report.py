@@ -80,3 +80,24 @@ def test_report_json_alone_writes_no_table(tmp_path):
     status, _, err = spel("run", PROGRAMS / "paper_ecp.prg", "--dt", "0.05", "--report-json", rj)
     assert status == 0 and "peak joint" not in err
     assert len(json.loads(rj.read_text())["motions"]) == 3
+
+
+def test_a_project_report_names_the_file_of_each_motion(tmp_path):
+    """Motions from two files: the table gives ``file:line`` (line numbers alone would be ambiguous) and the JSON
+    a ``file`` per motion; a one-file program keeps the plain line numbers."""
+    (tmp_path / "Main.prg").write_text("Function main\n    Motor On\n    Go XY(300, 0, 350, 0, 0, 180)\n"
+                                       "    Call side\nFend\n")
+    (tmp_path / "Side.prg").write_text("Function side\n    Go XY(300, 100, 350, 0, 0, 180)\nFend\n")
+    report = tmp_path / "r.json"
+    status, _, err = spel("run", tmp_path, "--report", "--report-json", report)
+    assert status == 0, err
+    table = err.splitlines()
+    assert table[1].split()[:3] == ["1", "Main.prg:3", "Go"] and table[2].split()[:3] == ["2", "Side.prg:2", "Go"]
+    assert [(m["file"], m["line"]) for m in json.loads(report.read_text())["motions"]] == [("Main.prg", 3),
+                                                                                          ("Side.prg", 2)]
+    status, _, err = spel("run", tmp_path / "Side.prg", "--function", "side", "--report")
+    assert status == 1 and "2559" in err  # (the motor is off: Side alone never turns it on)
+    (tmp_path / "Side.prg").write_text("Function side\n    Motor On\n    Go XY(300, 100, 350, 0, 0, 180)\nFend\n")
+    status, _, err = spel("run", tmp_path / "Side.prg", "--function", "side", "--report")
+    assert status == 0, err
+    assert err.splitlines()[1].split()[:3] == ["1", "3", "Go"]

@@ -106,20 +106,22 @@ def exec_motion(interp, stmt: A.Motion, frame):
         kw["limz"] = float(V.number(interp.eval(m.limz, frame)))
         if stmt.command != "jump":
             kw.pop("limz")  # LimZ has no effect on Jump3/Jump3CP
-    run_motion(interp, frame, stmt.command, targets, stmt.span.line, till=m.till, sense=m.sense, find=m.find,
+    run_motion(interp, frame, stmt.command, targets, stmt.span, till=m.till, sense=m.sense, find=m.find,
                parallel=m.parallel, **kw)
 
 
-def run_motion(interp, frame, command, targets, line, *, till=None, sense=None, find=None, parallel=(), events=(),
+def run_motion(interp, frame, command, targets, span, *, till=None, sense=None, find=None, parallel=(), events=(),
                **kw):
-    """Start a motion and wait for it as the module docstring says. ``events``: (index into the trajectory's
-    ``marks``, action) pairs, each action run when the motion reaches its mark (Pass's On/Off items)."""
+    """Start a motion (of the statement at ``span``) and wait for it as the module docstring says. ``events``:
+    (index into the trajectory's ``marks``, action) pairs, each action run when the motion reaches its mark
+    (Pass's On/Off items)."""
     _clock(interp)
     ctl, sched = interp.ctl, interp.sched
+    line = span.line
     wait = ctl.must_wait(command)
     if wait:
         sched.sleep(wait)
-    run = ctl.motion(command, targets, line=line, now_tick=sched.tick, **kw)
+    run = ctl.motion(command, targets, line=line, file=span.file, now_tick=sched.tick, **kw)
     till_cond = _condition(interp, frame, till, ctl.till_default)
     sense_cond = _condition(interp, frame, sense, ctl.sense_default) if command == "jump" else None
     find_cond = _condition(interp, frame, find, ctl.find_default)
@@ -190,10 +192,10 @@ def exec_pass(interp, stmt: A.Pass, frame):
             targets.append(interp.eval_point(a, frame))
     if not targets:
         raise SpelRuntimeError(2264, "Pass needs at least one point")
-    run_motion(interp, frame, "pass", targets, stmt.span.line, events=events)
+    run_motion(interp, frame, "pass", targets, stmt.span, events=events)
 
 
 def joint_move(interp, frame, stmt, joints, command="go"):
     """Pulse, JTran, PTran, Home: a PTP move to joint values (deg, mm)."""
     p = Point(joints=tuple(float(j) for j in joints))
-    run_motion(interp, frame, command, [p], stmt.span.line)
+    run_motion(interp, frame, command, [p], stmt.span)

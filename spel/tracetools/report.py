@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import asdict, dataclass
+from pathlib import PurePath
 
 import numpy as np
 
@@ -38,6 +39,7 @@ class MotionRow:
     peak_tcp_speed: float  # mm/s
     peak_joint_speed_pct: float  # % of the joint's vmax
     peak_joint: int  # 1-based
+    file: str = ""  # the source file of the motion's statement (its name, without folders)
 
 
 class _Peaks:
@@ -94,17 +96,22 @@ class MotionReport:
             pk = self.peaks.get(i, _Peaks())
             name = COMMAND_NAMES.get(rec.command, rec.command.capitalize()) + (" ECP" if pk.ecp else "")
             out.append(MotionRow(i, rec.line, name, rec.start_tick * self.dt, rec.ticks * self.dt, pk.distance,
-                                 float(rec.length), pk.tcp, pk.joint_pct, pk.joint))
+                                 float(rec.length), pk.tcp, pk.joint_pct, pk.joint, PurePath(rec.file).name))
         return out
 
     def table(self) -> str:
-        """The report as a text table."""
-        head = (f"{'#':>3} {'line':>5}  {'command':<10} {'start s':>9} {'time s':>8} {'TCP mm':>9} {'path mm':>9}"
-                f" {'TCP mm/s':>9}  peak joint")
+        """The report as a text table; when the motions come from more than one file, each line number is
+        given with its file (``Main.prg:13``)."""
+        rows = self.rows()
+        several = len({r.file for r in rows}) > 1
+        where = [f"{r.file}:{r.line}" if several else str(r.line) for r in rows]
+        width = max([5] + [len(w) for w in where])
+        head = (f"{'#':>3} {'line':>{width}}  {'command':<10} {'start s':>9} {'time s':>8} {'TCP mm':>9}"
+                f" {'path mm':>9} {'TCP mm/s':>9}  peak joint")
         lines = [head]
-        for r in self.rows():
+        for r, w in zip(rows, where):
             joint = f"J{r.peak_joint} {r.peak_joint_speed_pct:5.1f} %" if r.peak_joint else "-"
-            lines.append(f"{r.index:>3} {r.line:>5}  {r.command:<10} {r.start:9.3f} {r.duration:8.3f}"
+            lines.append(f"{r.index:>3} {w:>{width}}  {r.command:<10} {r.start:9.3f} {r.duration:8.3f}"
                          f" {r.distance:9.2f} {r.path:9.2f} {r.peak_tcp_speed:9.2f}  {joint}")
         lines.append(f"cycle time {self.cycle_time:.3f} s, {len(self.ctl.motions)} motions")
         return "\n".join(lines)
