@@ -339,9 +339,7 @@ class Controller:
             raise SpelRuntimeError(2222, f"Local {p.local} is not defined")
         if p.joints is not None:
             return self.tcp_pose(np.asarray(p.joints, dtype=np.float64))
-        if p.local == 0:  # Local 0 is the base coordinate system itself
-            return p.pose
-        return self.locals[p.local] @ p.pose
+        return self.locals[p.local] @ p.pose  # (also for Local 0: the product makes a -0.0 of the pose 0.0)
 
     def target_of(self, p: Point) -> Target:
         if p.joints is not None:

@@ -184,3 +184,15 @@ Fend
     assert lines[3:] == [["error", "2264"], ["error", "2264"]]
     literal = [hit for hit in interp._folded.values() if hit[2]]
     assert len(literal) == 1 and literal[0][1].coords == (300.0, -100.0, 350.0, 0.0, 0.0, 180.0)
+
+
+def test_the_table_of_evaluated_literal_calls_is_bounded(monkeypatch):
+    """More literal XY calls than the table holds: it is emptied when full (FOLDED_SIZE entries at most) and
+    every point still comes out right."""
+    import spel.interp.interpreter as I
+
+    monkeypatch.setattr(I, "FOLDED_SIZE", 3)
+    body = "".join(f"    P{k} = XY({k}, 0, 0, 0)\n    Print CX(P{k})\n" for k in range(1, 8))
+    out, _, interp = run_source("Function main\n" + body + "Fend\n")
+    assert out.split() == [str(k) for k in range(1, 8)]
+    assert 0 < len(interp._folded) <= 3

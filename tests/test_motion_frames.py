@@ -158,3 +158,11 @@ def test_ecp_on_go_is_refused():
     with pytest.raises(SpelError) as err:
         run_source(ECP_HEAD + f" Go {_xy(P[0])} ECP\nFend\n")
     assert err.value.number == 3000
+
+
+def test_a_point_at_v_180_keeps_u_and_w_at_plus_180():
+    """XY(100, 0, 0, 0, 180, 0) is Rz(0) Ry(180) Rx(0): as a Local's frame it reads back U = W = 180 (the
+    same rotation as U = W = -180; the sign comes from the zeros of the pose, +0.0 through the frame product)."""
+    src = "Function main\n P1 = XY(100, 0, 0, 0, 180, 0)\n Local 1, P1\n Print Local(1)\nFend\n"
+    out, _, _ = run_source(src)
+    assert out.strip().startswith("XY(100.000, 0.000, 0.000, 180.000, 0.000, 180.000)")

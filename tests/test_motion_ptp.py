@@ -161,3 +161,23 @@ def test_weight_above_the_robots_payload_is_refused():
     with pytest.raises(SpelError) as err:
         run_source("Function main\n Weight 6\nFend\n")
     assert err.value.number == 2264 and err.value.span.line == 2
+
+
+def test_a_motions_length_is_of_its_own_robot():
+    """The same joints and Tool on two 6-axis robots in one process: each Go's length is the chord between its
+    own robot's TCP positions (the positions are remembered per robot), here computed from each robot's FK."""
+    import numpy as np
+
+    from spel.kinematics.robot import load_robot
+    from spel.motion import MotionRequest, Speeds
+    from spel.motion.ptp import plan_joint_move
+
+    q0, q1 = np.array([0.0, 10.0, 20.0, 0.0, 30.0, 0.0]), np.array([20.0, -10.0, 40.0, 10.0, 50.0, 20.0])
+    lengths = {}
+    for rid in ("ur5", "cx4", "ur5"):
+        r = load_robot(rid)
+        want = float(np.linalg.norm(r.fk_pinocchio(q1)[:3, 3] - r.fk_pinocchio(q0)[:3, 3]))
+        got = plan_joint_move(MotionRequest("go", r, q0.copy(), [], np.eye(4), Speeds(), 0.001), q1).length
+        assert abs(got - want) < 1e-9
+        lengths.setdefault(rid, got)
+    assert abs(lengths["ur5"] - lengths["cx4"]) > 1.0  # (the two robots really differ here)

@@ -339,8 +339,10 @@ def _plan(req, q1):
 def test_ptp_paths(rid):
     """plan_joint_move (ptp_plan: time law, interpolation and range check compiled) vs the numpy sequence on
     random moves inside the range, a target outside it (4001 raised before any sample), a start outside it (the
-    path cut at its first sample outside) and no move at all: the same samples, fractions and errors, and the
-    time law's duration and deceleration start to the bit (the same float operations in the same order)."""
+    path cut at its first sample outside), no move at all (also from outside to outside: refused), targets at
+    the edges of the range's tolerance and just past it, and joint moves around the 1e-12 at which a joint
+    counts as moving: the same samples, fractions and errors, the samples, fractions, duration and deceleration
+    start to the bit (the same float operations in the same order)."""
     r = load_robot(rid)
     rng = np.random.default_rng(7)
     lo, hi = r.range[:, 0], r.range[:, 1]
@@ -348,17 +350,32 @@ def test_ptp_paths(rid):
     inside = rng.uniform(lo, hi)
     outside = inside.copy()
     outside[1] = hi[1] + 5.0
-    moves += [(inside, outside), (outside, inside), (inside, inside.copy())]
+    edge_lo, edge_hi, beyond = inside.copy(), inside.copy(), inside.copy()
+    edge_lo[0], edge_hi[2], beyond[2] = lo[0] - 1e-7, hi[2] + 1e-7, hi[2] + 2e-7  # the range's tolerance is 1e-7
+    tiny, small = inside.copy(), inside.copy()
+    tiny[3] += 5e-13  # below the 1e-12 at which a joint counts as moving: no motion
+    small[3] += 2e-12
+    moves += [(inside, outside), (outside, inside), (inside, inside.copy()), (outside, outside.copy()),
+              (inside, edge_lo), (inside, edge_hi), (inside, beyond), (inside, tiny), (inside, small)]
+    results = []
     for q0, q1 in moves:
         req = MotionRequest("go", r, q0, [], np.eye(4), Speeds(speed=50, accel=40, decel=30), 0.001)
         on, off = both(lambda: _plan(req, q1))
+        results.append(off)
         if isinstance(off, MotionError):
             assert isinstance(on, MotionError) and (on.number, str(on)) == (off.number, str(off))
             continue
         assert (on.error is None) == (off.error is None) and on.ticks == off.ticks
         assert (on.duration, on.decel_start) == (off.duration, off.decel_start)
-        for a, b in ((on.q, off.q), (on.progress, off.progress), (on.travel, off.travel)):
-            close(a, b)
+        assert np.array_equal(on.q, off.q) and np.array_equal(on.progress, off.progress)  # the same operations
+        close(on.travel, off.travel)  # (the chord comes from FK: compiled and numpy FK agree to ~1e-12)
+    # the edge cases, worked out by hand: outside -> outside and beyond the tolerance are refused; the edges of
+    # the tolerance are inside; 5e-13 is no move (no sample), 2e-12 a move
+    *_, out_out, at_lo, at_hi, past, no_move, move = results
+    assert isinstance(out_out, MotionError) and out_out.number == 4001
+    assert isinstance(past, MotionError) and past.number == 4001
+    assert at_lo.error is None and at_hi.error is None and at_lo.ticks > 0 and at_hi.ticks > 0
+    assert no_move.ticks == 0 and no_move.duration == 0.0 and move.ticks > 0
     cut = plan_joint_move(MotionRequest("go", r, outside, [], np.eye(4), Speeds(), 0.001), inside)
     assert cut.error.number == 4001 and cut.ticks == 0  # its first sample is still outside
     assert isinstance(_plan(MotionRequest("go", r, inside, [], np.eye(4), Speeds(), 0.001), outside), MotionError)

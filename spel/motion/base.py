@@ -25,8 +25,6 @@ WRIST_SINGULAR_J5 = 5.0
 
 #: Tool^-1 by the bytes of the Tool pose (MotionRequest.inv_tool)
 _INV_TOOLS: dict = {}
-#: TCP positions by the bytes of the joints, Tool and Base (MotionRequest.tcp_position)
-_TCP_POSITIONS: dict = {}
 
 
 @dataclass(frozen=True)
@@ -123,13 +121,14 @@ class MotionRequest:
         return T if self.base is None else inv_pose(self.base) @ T
 
     def tcp_position(self, q) -> list:
-        """[x, y, z] (mm) of ``tcp_from_joints`` for one joint vector, remembered for the last few (a Go starts
-        where the last one ended)."""
+        """[x, y, z] (mm) of ``tcp_from_joints`` for one joint vector, remembered per robot for the last few (a Go
+        starts where the last one ended)."""
         q = np.asarray(q, dtype=np.float64)
         key = (q.tobytes(), np.asarray(self.tool, dtype=np.float64).tobytes(),
                None if self.base is None else np.asarray(self.base, dtype=np.float64).tobytes(),
                native.kernels() is None)  # (FK with and without the kernels agree to ~1e-12, not to the bit)
-        return remember(_TCP_POSITIONS, key, lambda: self.tcp_from_joints(q)[:3, 3].tolist())
+        return remember(self.robot.__dict__.setdefault("_tcp_position_cache", {}), key,
+                        lambda: self.tcp_from_joints(q)[:3, 3].tolist())
 
 
 def left_mul(M, T):

@@ -50,7 +50,7 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
     limits = ptp_limits(r, sp)
     lo, hi = path_limits(r, dt)[:2]
     plan = ptp_plan(q0, q1, limits, dt, lo, hi)
-    if plan is not None and plan[4]:
+    if plan is not None and plan[4] and len(plan[0]):  # (no sample: the target was not checked)
         s, q, duration, decel_start, _ = plan
         error = None
     else:
