@@ -277,3 +277,28 @@ def test_unicode_digits_never_crash_the_lexer(text):
         run_source(src)
     except SpelError as e:
         assert e.span is not None and e.span.line in (2, 3)  # (an ElseIf condition reports the If line)
+
+
+@pytest.mark.parametrize("edit, why", [
+    (("vmax = [450,", "vmax = [-5,"), "vmax of J1 is -5"), (("vmax = [450,", "vmax = [nan,"), "vmax of J1 is nan"),
+    (("amax = [2818.38,", "amax = [0,"), "amax of J1 is 0"),
+    (("[-155, 67]", "[67, -155]"), "low <= high"), (("[-155, 67]", "[nan, 67]"), "low <= high"),
+    (("home = [0, 0, 0, 0, 0, 0]", "home = [0, inf, 0, 0, 0, 0]"), "home of J2 is inf"),
+    (("18204.4444]", "0]"), "pulses_per_unit of J6 is 0"),
+    (("vmax = [450, 450, 515, 559, 570, 852]", "vmax = [450, 450, 515, 559, 570]"), "wrong length"),
+])
+def test_a_robot_file_with_impossible_joint_data_is_3005(tmp_path, edit, why):
+    """A robot file the user wrote with a negative, zero or NaN maximum, a range upside down, an infinite home or
+    a zero pulse resolution is refused when loaded (3005, naming the field and joint), not a crash at the first
+    motion (a negative vmax used to end in an internal error)."""
+    import shutil
+
+    from spel.kinematics.robot import _robots_dir, load_robot
+
+    src = (_robots_dir() / "cx4.toml").read_text()
+    assert edit[0] in src
+    shutil.copy(_robots_dir() / "cx4.urdf", tmp_path / "cx4.urdf")
+    (tmp_path / "bad.toml").write_text(src.replace(edit[0], edit[1], 1))
+    with pytest.raises(SpelError) as e:
+        load_robot(str(tmp_path / "bad.toml"))
+    assert e.value.number == 3005 and why in str(e.value)

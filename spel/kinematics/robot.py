@@ -11,6 +11,7 @@ paths); the tests hold them equal.
 from __future__ import annotations
 
 import importlib.metadata
+import math
 import threading
 import tomllib
 from dataclasses import dataclass, field
@@ -209,6 +210,20 @@ def _times_matrix(C, M):
                      for j in range(3)])
 
 
+def _check_joint_data(spec: str, robot: RobotModel):
+    """A robot file's joint data must make sense: each range (low <= high, no NaN), each maximum speed and
+    acceleration positive (infinite allowed: no limit), home and the pulse resolution finite (the resolution not
+    0). Else error 3005, naming the field and the joint."""
+    if robot.range.shape != (robot.n, 2) or np.isnan(robot.range).any() or (robot.range[:, 0] > robot.range[:, 1]).any():
+        raise SpelError(3005, f"robot {spec}: each joint range must be [low, high] with low <= high")
+    for field, values, ok in (("vmax", robot.vmax, lambda v: v > 0), ("amax", robot.amax, lambda v: v > 0),
+                              ("home", robot.home, math.isfinite),
+                              ("pulses_per_unit", robot.pulses_per_unit, lambda v: math.isfinite(v) and v != 0)):
+        for j, v in enumerate(values.tolist()):
+            if not ok(v):  # (NaN fails every test)
+                raise SpelError(3005, f"robot {spec}: {field} of J{j + 1} is {v:g}, which is not allowed")
+
+
 def _resolve_urdf(spec: str, base: Path) -> Path:
     if spec.startswith("example-robot-data:"):
         rel = spec.split(":", 1)[1]
@@ -329,7 +344,9 @@ def _load_robot(spec: str = "cx4") -> RobotModel:
         chain=chain,
         max_load=data.get("max_load"),
     )
-    if not (len(robot.home) == len(robot.range) == len(robot.vmax) == len(robot.amax) == n):
+    if not (len(robot.home) == len(robot.range) == len(robot.vmax) == len(robot.amax)
+            == len(robot.pulses_per_unit) == n):
         raise SpelError(3005, f"robot {spec}: joint data has the wrong length for {n} joints")
+    _check_joint_data(spec, robot)
     _CACHE[spec] = robot
     return robot
