@@ -716,8 +716,8 @@ static PyObject *k_xyzuvw(PyObject *self, PyObject *const *args, Py_ssize_t narg
         o[0] = t[3];
         o[1] = t[7];
         o[2] = t[11];
-        double v = asin(clamp1(-t[8])), u, w;
-        if (hypot(t[0], t[4]) < eps) {
+        double cv = hypot(t[0], t[4]), v = atan2(-t[8], cv), u, w;
+        if (cv < eps) {
             u = 0.0;
             w = atan2(-t[6], t[5]);
         } else {

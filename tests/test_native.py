@@ -29,7 +29,7 @@ from spel.kinematics.frames import pose_from_xyzuvw, xyzuvw_from_pose  # noqa: E
 from spel.kinematics.ik import CHUNK, Config, zero_config_axes  # noqa: E402
 from spel.kinematics.robot import load_robot  # noqa: E402
 from spel.motion import kernels as mk  # noqa: E402
-from spel.errors import MotionError  # noqa: E402
+from spel.errors import MotionError, SpelError  # noqa: E402
 from spel.motion.base import MotionRequest, Speeds, check_joint_path, profile_samples  # noqa: E402
 from spel.motion.ptp import plan_joint_move  # noqa: E402
 from spel.motion.profiles import Trapezoid, normalised_ptp  # noqa: E402
@@ -104,6 +104,18 @@ def test_pose_columns():
     on, off = both(lambda: xyzuvw_from_pose(T))
     close(on, off)
     assert (on[:50, 3] == 0).all() and not np.signbit(on[50:60, 3:]).any()
+
+
+def test_v_near_90_is_exact():
+    """V within 1e-4 deg or less of +-90 (the CX4's home has V -90): R = Ry(v) built by hand, V read back within
+    1e-10 deg, compiled and numpy alike. (An asin of -r20 lost up to ~1e-6 deg there: its slope is infinite.)"""
+    vs = np.array([-90 + 1e-6, -90 + 1e-4, 90 - 1e-5, 90 - 3e-7, -89.9])
+    T = np.zeros((len(vs), 4, 4))
+    c, s = np.cos(np.radians(vs)), np.sin(np.radians(vs))
+    T[:, 0, 0], T[:, 0, 2], T[:, 1, 1], T[:, 2, 0], T[:, 2, 2], T[:, 3, 3] = c, s, 1.0, -s, c, 1.0
+    for got in both(lambda: xyzuvw_from_pose(T)):
+        assert np.abs(got[:, 4] - vs).max() < 1e-10
+        assert np.abs(got[:, [3, 5]]).max() < 1e-9  # U = W = 0
 
 
 def test_fk_hand_values():
@@ -504,3 +516,59 @@ def test_bad_buffers_raise():
         assert all(np.array_equal(a, b) for a, b in zip(arrays, before))
     with pytest.raises(TypeError):
         k.ptp_path(s, q[0])
+
+
+DIFFERENTIAL_PROGRAMS = int(os.environ.get("SPEL_FUZZ_EXAMPLES", "150"))
+
+
+def _motion_programs(n: int) -> list[str]:
+    """``n`` programs of 4-16 of test_fuzz_gen's motion statements (Go, Move, Jump3, Arc3 on reachable and
+    unreachable points, Speed/Accel/SpeedS with bad values, Tool, TLSet, Local, Motor, Power), in its main
+    function, with an error handler that reports and goes on; derandomised, so the same ones each run."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    from test_fuzz_gen import MAIN_HEAD, PRELUDE, motion
+
+    out: list[str] = []
+    body = st.lists(motion, min_size=4, max_size=16)
+
+    @settings(max_examples=n, deadline=None, derandomize=True, database=None,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @given(body)
+    def collect(lines):
+        out.append(PRELUDE + MAIN_HEAD + "  OnErr GoTo eh\n" + "".join(f"  {x}\n" for x in lines)
+                   + "  Exit Function\neh:\n  Print \"err \", Err, \" \", Erl\n  EResume Next\nFend\n")
+
+    collect()
+    return out
+
+
+def test_differential_generated_programs_run_the_same_with_and_without_the_kernels(tmp_path, monkeypatch):
+    """Differential fuzzing: generated motion programs (``_motion_programs``) run with the kernels on and off:
+    the same output (errors included: each is printed with its line by the handler), the same trace ticks and
+    lines, and joints and pose columns within 1e-8."""
+    from test_fuzz_gen import _build, _run
+
+    monkeypatch.chdir(tmp_path)  # (a program may write files)
+    moved = errors = 0
+    for text in _motion_programs(DIFFERENTIAL_PROGRAMS):
+        with native.use_kernels(True):
+            out1, arrays1, err1 = _run(_build(text))
+        with native.use_kernels(False):
+            out0, arrays0, err0 = _run(_build(text))
+        assert (out1, err1) == (out0, err0), text
+        (t1, line1, q1, pose1), (t0, line0, q0, pose0) = arrays1, arrays0
+        assert np.array_equal(t1, t0) and np.array_equal(line1, line0), text
+        # 1e-8, not 1e-9: Here is rounded to 1e-9 mm/deg, so a 1e-13 difference that straddles a rounding step
+        # becomes up to 5e-10 in a point made from Here (Go Here +X(10)), and a few 1e-9 after the motions on it
+        close(q1, q0, 1e-8)
+        # X, Y, Z and V as they are; U and W times cos V: next to V = +-90 they are ill-conditioned alone, by
+        # 1 / cos V (at V = -89.9999998 a 1e-13 in the pose turned U and W by 0.05 deg in opposite senses)
+        close(pose1[:, [0, 1, 2, 4]], pose0[:, [0, 1, 2, 4]], 1e-8)
+        cos_v = np.cos(np.radians(pose0[:, 4]))[:, None]
+        close((pose1[:, [3, 5]] - pose0[:, [3, 5]]) * cos_v, np.zeros((len(cos_v), 2)), 1e-8)
+        moved += len(t1) > 1
+        errors += "err " in out1
+    # (motions and refusals were compared, not only empty traces)
+    assert moved >= DIFFERENTIAL_PROGRAMS // 5 and errors >= DIFFERENTIAL_PROGRAMS // 4, (moved, errors)

@@ -49,9 +49,8 @@ def uvw_from_rot(R):
     (U 0, V -90, W -90).
     """
     R = np.asarray(R, dtype=np.float64)
-    r20 = np.clip(-R[..., 2, 0], -1.0, 1.0)
-    v = np.arcsin(r20)
     cv = np.hypot(R[..., 0, 0], R[..., 1, 0])
+    v = np.arctan2(-R[..., 2, 0], cv)  # (not asin(-r20): near V = +-90 that turns a 1e-13 in r20 into 1e-6 deg)
     lock = cv < GIMBAL_EPS
     u = np.where(lock, 0.0, np.arctan2(R[..., 1, 0], R[..., 0, 0]))
     w = np.where(lock, np.arctan2(-R[..., 1, 2], R[..., 1, 1]), np.arctan2(R[..., 2, 1], R[..., 2, 2]))
