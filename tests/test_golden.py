@@ -32,9 +32,9 @@ def programs() -> dict:
 
 
 def run_to_trace(path, out, robot, dt, fmt=None):
-    """``spel run`` in-process, with ``--verify 1`` (every planned sample through Pinocchio too); returns (exit
-    status, stdout, stderr)."""
-    argv = ["run", str(path), "--robot", robot, "--dt", str(dt), "--trace", str(out), "--verify", "1"]
+    """``spel run`` in-process, with ``--verify-every 1`` (every planned sample through Pinocchio too); returns
+    (exit status, stdout, stderr)."""
+    argv = ["run", str(path), "--robot", robot, "--dt", str(dt), "--trace", str(out), "--verify-every", "1"]
     if fmt:
         argv += ["--trace-format", fmt]
     so, se = io.StringIO(), io.StringIO()

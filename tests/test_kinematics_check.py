@@ -125,10 +125,18 @@ def test_without_verify_nothing_is_checked(monkeypatch):
                "Fend\n")
 
 
-def test_cli_verify_option(tmp_path):
-    ok = subprocess.run([sys.executable, "-m", "spel", "run", str(PROGRAMS / "paper_ecp.prg"), "--verify", "1"],
+def test_cli_verify_options():
+    """``--verify`` (every 50th sample) before or after the program, ``--verify-every N``; N 0 is refused."""
+    from spel.cli import build_parser
+    from spel.frontends.run import verify_every
+
+    parse = build_parser().parse_args
+    assert verify_every(parse(["run", "--verify", "p.prg"])) == 50
+    assert verify_every(parse(["run", "p.prg", "--verify-every", "7"])) == 7
+    assert verify_every(parse(["run", "p.prg"])) == 0
+    ok = subprocess.run([sys.executable, "-m", "spel", "run", "--verify-every", "1", str(PROGRAMS / "paper_ecp.prg")],
                         capture_output=True, text=True)
     assert ok.returncode == 0, ok.stderr
-    bad = subprocess.run([sys.executable, "-m", "spel", "run", str(PROGRAMS / "paper_ecp.prg"), "--verify", "0"],
-                         capture_output=True, text=True)
+    bad = subprocess.run([sys.executable, "-m", "spel", "run", str(PROGRAMS / "paper_ecp.prg"), "--verify-every",
+                          "0"], capture_output=True, text=True)
     assert bad.returncode == 2 and "at least 1" in bad.stderr

@@ -18,9 +18,10 @@ def add_run_options(p):
     p.add_argument("--realtime", action="store_true", help="pace the simulated clock to wall time")
     p.add_argument("--input", action="append", default=[], metavar="BIT=VALUE", type=_input_spec,
                    help="set a standard input bit before the run (repeatable), e.g. --input 8=1")
-    p.add_argument("--verify", nargs="?", type=_every, const=50, default=0, metavar="N",
-                   help="check every N-th planned sample and each motion's end against Pinocchio's forward "
-                        "kinematics (N 50 when not given; a mismatch is error 2993)")
+    p.add_argument("--verify", action="store_true",
+                   help="check every 50th planned sample and each motion's end against Pinocchio's forward "
+                        "kinematics (a mismatch is error 2993)")
+    p.add_argument("--verify-every", type=_every, metavar="N", help="--verify, checking every N-th sample")
 
 
 def open_run_session(args, **io):
@@ -30,8 +31,21 @@ def open_run_session(args, **io):
     session = open_session(args.program, robot=args.robot, points=args.points, dt=args.dt, max_time=args.max_time,
                            max_steps=args.max_steps, realtime=args.realtime, **io)
     session.controller.inputs.update(dict(args.input))
-    session.controller.verify_every = getattr(args, "verify", 0) or 0
+    session.controller.verify_every = verify_every(args)
     return session
+
+
+def verify_every(args) -> int:
+    """The controller's check interval the options ask for: ``--verify-every N``, else 50 with ``--verify``,
+    else 0 (off)."""
+    every = getattr(args, "verify_every", None)
+    if every:
+        return every
+    return VERIFY_EVERY if getattr(args, "verify", False) else 0
+
+
+#: Samples between two checks of ``--verify``.
+VERIFY_EVERY = 50
 
 
 def bad_dt(args) -> bool:
