@@ -14,6 +14,7 @@ seen, and a refusal mid-path keep every sample up to the stop.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -24,6 +25,7 @@ from .kinematics.frames import inv_pose, pose_from_xyzuvw, xyzuvw_from_pose
 from .kinematics.ik import Config
 from .motion import BLEND_KIND, ECP_COMMANDS, PLANNERS, MotionRequest, Speeds, Target
 from .motion.base import joint_stop, ptp_dmax, right_mul
+from .motion.kernels import SAMPLE_BUDGET
 from .points import Point
 from .trace import SampleContext, TraceRecorder
 
@@ -459,13 +461,15 @@ class Controller:
             return 0
         return 0 if BLEND_KIND.get(command) == BLEND_KIND.get(self.last_run.command, "ptp") else len(self._fq)
 
-    def motion(self, command: str, targets: list, *, line: int, now_tick: int, file: str = "", ecp: bool = False,
+    def motion(self, command: str, targets: list, *, line: int, now_tick: int, file: str = "",
+               tick_limit: float = math.inf, ecp: bool = False,
                rot: bool = False, cp: bool = False, limz: float | None = None, arch: int | None = None,
                ecp_number: int | None = None, ljm: int | None = None, curve: CurveDef | None = None) -> MotionRun:
         """Start one motion at ``now_tick`` and return it (its samples play as the clock advances).
 
         Refusals before the motion raise at once; a refusal along the path is in ``run.error`` and the samples
-        up to it are kept (the caller waits for them, then raises).
+        up to it are kept (the caller waits for them, then raises). ``tick_limit``: the simulated time limit (in
+        ticks); a motion that would run past it is refused (2990) before it is sampled.
         """
         if not self.motor:
             raise MotionError(2559, f"{command.capitalize()}: the motor is off (Motor On first)")
@@ -500,7 +504,11 @@ class Controller:
                             ecp=ecp_pose, rot=rot, cp=cp, base=None if self._base_identity else self.base,
                             limz=self.limz if limz is None else float(limz), arch=arch_d,
                             keep_config=command in RELATIVE, **extra)
-        traj = planner(req)
+        budget = SAMPLE_BUDGET.set(tick_limit - now_tick)  # (a motion that cannot end in time: 2990, unsampled)
+        try:
+            traj = planner(req)
+        finally:
+            SAMPLE_BUDGET.reset(budget)
         if self.verify_every:
             self._verify(req, traj)
         index = len(self.motions) + 1

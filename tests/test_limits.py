@@ -45,6 +45,21 @@ def test_a_wait_forever_with_steps_left_is_still_bounded_by_time():
     assert error_of(body("  Wait 10"), max_time=1.0).number == 2990
 
 
+def test_a_motion_that_cannot_end_before_the_time_limit_is_2990_before_it_is_sampled():
+    """A 300 mm Move at SpeedS 0.1 takes 3000 s (by hand: it is a trapezoid whose ramps take 0.1 / 200 s, so
+    300 / 0.1 s and a little): with 10 s left it is refused at its own line before a sample is made (it would be
+    3 million samples: gigabytes of poses), and the trace ends where the Go before it ended."""
+    src = body("  Motor On\n  SpeedS 0.1\n  Go XY(300, 0, 350, 0, 0, 180)\n  Move XY(300, 300, 350, 0, 0, 180)\n"
+               "  Print 1")
+    with pytest.raises(SpelError) as ei:
+        run_source(src, max_time=10.0)
+    e = ei.value
+    assert e.number == 2990 and e.span.line == 5 and "3000 s" in str(e)
+    # a Move at the same speed that ends in time (0.05 mm: about 0.5 s) is planned and runs
+    _, ctl, _ = run_source(src.replace("300, 300, 350", "300, 0.05, 350"), max_time=100.0)
+    assert [m.command for m in ctl.motions] == ["go", "move"]
+
+
 # ---- arrays -------------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("decl, ok", [
     ("  Integer a(1999)", True),          # 2000 elements: the local limit

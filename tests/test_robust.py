@@ -302,3 +302,105 @@ def test_a_robot_file_with_impossible_joint_data_is_3005(tmp_path, edit, why):
     with pytest.raises(SpelError) as e:
         load_robot(str(tmp_path / "bad.toml"))
     assert e.value.number == 3005 and why in str(e.value)
+
+
+def _urdf(joints: str) -> str:
+    """A URDF of the given joints, with every link they name (and "base")."""
+    names = dict.fromkeys(["base"] + re.findall(r'link="([^"]+)"', joints))
+    links = "".join(f'<link name="{n}"/>' for n in names)
+    return f'<?xml version="1.0"?>\n<robot name="r">{links}{joints}</robot>\n'
+
+
+def _joint(name, typ, parent, child, xyz="0 0 0", axis="0 0 1", limit=True, extra=""):
+    lim = '<limit lower="-3" upper="3" effort="1" velocity="3"/>' if limit else ""
+    return (f'<joint name="{name}" type="{typ}"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="{xyz}"/><axis xyz="{axis}"/>{lim}{extra}</joint>')
+
+
+_TIP = _joint("t", "fixed", "l1", "tip", "0.3 0 0", limit=False)
+ODD_URDFS = {
+    "no joint": (_urdf(""), "no movable joint"),
+    "fixed only": (_urdf(_joint("t", "fixed", "base", "tip", limit=False)), "no movable joint"),
+    "continuous": (_urdf(_joint("a1", "continuous", "base", "l1", limit=False) + _TIP), "'a1'"),
+    "floating": (_urdf(_joint("f", "floating", "base", "l0", limit=False) + _joint("a1", "revolute", "l0", "l1")
+                       + _TIP), "'f'"),
+    "tree": (_urdf(_joint("a1", "revolute", "base", "l1") + _joint("a2", "revolute", "l1", "l2", "0.3 0 0")
+                   + _joint("b1", "revolute", "base", "r1", "0 0.3 0")), "not a serial chain"),
+    "zero axis": (_urdf(_joint("a1", "revolute", "base", "l1", axis="0 0 0") + _TIP), "zero axis"),
+    "mimic": (_urdf(_joint("a1", "revolute", "base", "l0") + _joint("a2", "revolute", "l0", "l1", "0.2 0 0",
+                                                                   extra='<mimic joint="a1"/>') + _TIP), "mimic"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(ODD_URDFS))
+def test_a_urdf_the_emulator_cannot_model_is_3005(tmp_path, capsys, name):
+    """URDFs without a movable joint (was an internal error), with continuous or floating joints (was a numpy
+    broadcast message), a tree (was composed as one chain: Here off every real link), a zero axis (was NaN
+    poses) or mimic joints (Pinocchio makes them free) are refused when loaded, saying why."""
+    text, why = ODD_URDFS[name]
+    write(tmp_path / "r.urdf", text)
+    write(tmp_path / "p.prg", "Function main\n  Print Here\nFend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "r.urdf")
+    assert rc == 1 and "error 3005" in err and why in err, err
+
+
+def test_a_serial_urdf_of_three_joints_runs(tmp_path, capsys):
+    """The same builder's serial 3-joint arm (revolute, revolute, prismatic) loads and moves: the refusals
+    above are about the URDFs, not the builder."""
+    joints = (_joint("a1", "revolute", "base", "l0") + _joint("a2", "revolute", "l0", "l1", "0.3 0 0")
+              + _joint("a3", "prismatic", "l1", "l2", "0.3 0 0", axis="1 0 0") + _joint("t", "fixed", "l2", "tip",
+                                                                                         "0.1 0 0", limit=False))
+    write(tmp_path / "r.urdf", _urdf(joints))
+    write(tmp_path / "p.prg", "Function main\n  Motor On\n  Go JA(20, 30, 10)\n  Print Agl(1), \" \", Agl(3)\nFend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "r.urdf")
+    assert rc == 0, err
+    assert out.split() == ["20", "10"]
+
+
+@pytest.mark.parametrize("edit, why", [
+    (('urdf = "cx4.urdf"', "urdf = 5"), "urdf must be"),
+    (('ik = "spherical_wrist"', 'ik = ["numeric"]'), "ik must be"),
+    (('kind = "6axis"', 'kind = "delta"'), "kind must be"),
+    (("max_load = 5.0", 'max_load = "5"'), "max_load"), (("max_load = 5.0", "max_load = [5]"), "max_load"),
+    (("max_load = 5.0", "max_load = -1"), "max_load"), (("max_load = 5.0", "max_load = nan"), "max_load"),
+    (("max_load = 5.0", "max_load = true"), "max_load"),
+    (('tip_frame = "flange"', "tip_frame = 7"), "tip_frame"),
+    (("home = [0, 0, 0, 0, 0, 0]", "home = [0, 0, 0, 0, 0, 1000]"), "home of J6 is 1000, outside"),
+    (("vmax = [450,", "vmax = [inf,"), "vmax of J1 is inf"), (("vmax = [450,", "vmax = [1e-4,"), "vmax of J1"),
+    (("amax = [2818.38,", "amax = [1e-300,"), "amax of J1"),
+    (('kind = "6axis"', 'kind = "scara"'), "kind scara needs 4 joints"),
+])
+def test_a_robot_file_with_a_wrong_field_is_3005_not_a_crash(tmp_path, edit, why):
+    """Fields of the wrong type or value: several were internal errors (urdf = 5, ik = [..], max_load = "5" at
+    the first Weight), others were accepted and misbehaved later (an infinite vmax made Go a motion of no
+    sample, a 1e-4 vmax a motion of years of samples, home outside the range failed the first motion, kind scara
+    on a 6-axis arm printed 4 coordinates)."""
+    import shutil
+
+    from spel.kinematics.robot import _robots_dir, load_robot
+
+    src = (_robots_dir() / "cx4.toml").read_text()
+    assert edit[0] in src
+    shutil.copy(_robots_dir() / "cx4.urdf", tmp_path / "cx4.urdf")
+    (tmp_path / "bad.toml").write_text(src.replace(edit[0], edit[1], 1))
+    with pytest.raises(SpelError) as e:
+        load_robot(str(tmp_path / "bad.toml"))
+    assert e.value.number == 3005 and why in str(e.value)
+
+
+@pytest.mark.parametrize("field", ["kind", "ik"])
+def test_six_axis_kind_or_spherical_wrist_ik_on_four_joints_is_3005(tmp_path, field):
+    """ik = "spherical_wrist" on the GX8 (was an IndexError in the solver) and kind = "6axis" on it (an
+    IndexError on J5 in the CP path check)."""
+    import shutil
+
+    from spel.kinematics.robot import _robots_dir, load_robot
+
+    shutil.copy(_robots_dir() / "gx8.urdf", tmp_path / "gx8.urdf")
+    gx8 = (_robots_dir() / "gx8.toml").read_text()
+    assert 'kind = "scara"' in gx8
+    (tmp_path / "bad.toml").write_text('urdf = "gx8.urdf"\nik = "spherical_wrist"\n' if field == "ik" else
+                                       gx8.replace('kind = "scara"', 'kind = "6axis"'))
+    with pytest.raises(SpelError) as e:
+        load_robot(str(tmp_path / "bad.toml"))
+    assert e.value.number == 3005 and "need 6 joints" in str(e.value)

@@ -121,7 +121,8 @@ def run_motion(interp, frame, command, targets, span, *, till=None, sense=None, 
     wait = ctl.must_wait(command)
     if wait:
         sched.sleep(wait)
-    run = ctl.motion(command, targets, line=line, file=span.file, now_tick=sched.tick, **kw)
+    run = ctl.motion(command, targets, line=line, file=span.file, now_tick=sched.tick, tick_limit=sched.max_ticks,
+                     **kw)
     till_cond = _condition(interp, frame, till, ctl.till_default)
     sense_cond = _condition(interp, frame, sense, ctl.sense_default) if command == "jump" else None
     find_cond = _condition(interp, frame, find, ctl.find_default)

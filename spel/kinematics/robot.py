@@ -210,18 +210,49 @@ def _times_matrix(C, M):
                      for j in range(3)])
 
 
+#: Smallest joint speed (per s) and acceleration (per s^2) a robot file may give, deg or mm: below it a motion
+#: would take years of samples (or its profile underflow to no motion at all).
+MIN_JOINT_LIMIT = 1e-3
+_KINDS = ("6axis", "scara", "generic")
+_IKS = ("spherical_wrist", "scara", "numeric")
+
+
+def _check_fields(spec: str, data: dict):
+    """A robot file's single-valued fields have the right type and value, else error 3005."""
+    for key, allowed in (("kind", _KINDS), ("ik", _IKS)):
+        if key in data and data[key] not in allowed:
+            raise SpelError(3005, f"robot file {spec}: {key} must be one of {', '.join(allowed)}")
+    for key in ("name", "tip_frame"):
+        if key in data and (not isinstance(data[key], str) or not data[key]):
+            raise SpelError(3005, f"robot file {spec}: {key} must be a non-empty string")
+    load = data.get("max_load")
+    if load is not None and (isinstance(load, bool) or not isinstance(load, (int, float))
+                             or not 0 < load < math.inf):
+        raise SpelError(3005, f"robot file {spec}: max_load must be a positive number of kg")
+
+
 def _check_joint_data(spec: str, robot: RobotModel):
-    """A robot file's joint data must make sense: each range (low <= high, no NaN), each maximum speed and
-    acceleration positive (infinite allowed: no limit), home and the pulse resolution finite (the resolution not
-    0). Else error 3005, naming the field and the joint."""
+    """A robot file's joint data must make sense, else error 3005 naming the field and the joint: each range
+    [low, high] with low <= high (no NaN); each maximum speed and acceleration finite and at least
+    MIN_JOINT_LIMIT; home finite and inside the range; the pulse resolution finite and not 0; a 6axis kind or
+    spherical_wrist IK on 6 joints, a scara kind on 4 with one prismatic."""
     if robot.range.shape != (robot.n, 2) or np.isnan(robot.range).any() or (robot.range[:, 0] > robot.range[:, 1]).any():
         raise SpelError(3005, f"robot {spec}: each joint range must be [low, high] with low <= high")
-    for field, values, ok in (("vmax", robot.vmax, lambda v: v > 0), ("amax", robot.amax, lambda v: v > 0),
+    limit_ok = lambda v: MIN_JOINT_LIMIT <= v < math.inf  # noqa: E731 - (NaN fails every test)
+    for field, values, ok in (("vmax", robot.vmax, limit_ok), ("amax", robot.amax, limit_ok),
                               ("home", robot.home, math.isfinite),
                               ("pulses_per_unit", robot.pulses_per_unit, lambda v: math.isfinite(v) and v != 0)):
         for j, v in enumerate(values.tolist()):
-            if not ok(v):  # (NaN fails every test)
+            if not ok(v):
                 raise SpelError(3005, f"robot {spec}: {field} of J{j + 1} is {v:g}, which is not allowed")
+    outside = robot.out_of_range(robot.home)
+    if outside.any():
+        j = int(np.argmax(outside))
+        raise SpelError(3005, f"robot {spec}: home of J{j + 1} is {robot.home[j]:g}, outside its range")
+    if (robot.kind == "6axis" or robot.ik_kind == "spherical_wrist") and robot.n != 6:
+        raise SpelError(3005, f"robot {spec}: kind 6axis and ik spherical_wrist need 6 joints, the URDF has {robot.n}")
+    if robot.kind == "scara" and (robot.n != 4 or int(np.sum(robot.prismatic)) != 1):
+        raise SpelError(3005, f"robot {spec}: kind scara needs 4 joints, one of them prismatic")
 
 
 def _resolve_urdf(spec: str, base: Path) -> Path:
@@ -243,6 +274,16 @@ def _extract_chain(model, tip_frame: str) -> JointChain:
     """Joint placements and axes of a serial chain, read from Pinocchio at q = 0."""
     import pinocchio as pin
 
+    if model.njoints < 2:
+        raise SpelError(3005, "URDF has no movable joint")
+    for j in range(1, model.njoints):
+        joint = model.joints[j]
+        if joint.nq != 1 or joint.nv != 1:  # continuous (cos, sin), floating, planar, spherical...
+            raise SpelError(3005, f"URDF joint {model.names[j]!r} ({joint.shortname()}) is not supported: only "
+                                  "revolute and prismatic joints are (a continuous joint: revolute with limits)")
+        if model.parents[j] != j - 1:
+            raise SpelError(3005, f"URDF is not a serial chain: joint {model.names[j]!r} branches off "
+                                  f"{model.names[model.parents[j]]!r}")
     data = model.createData()
     q0 = pin.neutral(model)
     pin.forwardKinematics(model, data, q0)
@@ -254,9 +295,11 @@ def _extract_chain(model, tip_frame: str) -> JointChain:
         if np.linalg.norm(ang) > 1e-9:
             axes.append(ang / np.linalg.norm(ang))
             prismatic.append(False)
-        else:
+        elif np.linalg.norm(lin) > 1e-9:
             axes.append(lin / np.linalg.norm(lin))
             prismatic.append(True)
+        else:
+            raise SpelError(3005, f"URDF joint {model.names[j]!r} has a zero axis")
     fid = model.getFrameId(tip_frame)
     if fid >= model.nframes:
         raise SpelError(3005, f"URDF has no frame {tip_frame!r}")
@@ -311,13 +354,18 @@ def _load_robot(spec: str = "cx4") -> RobotModel:
         except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
             why = getattr(exc, "strerror", None) or exc
             raise SpelError(3005, f"cannot read robot file {toml_path}: {why}") from exc
+        if not isinstance(data.get("urdf"), str) or not data["urdf"]:
+            raise SpelError(3005, f"robot file {spec}: urdf must be the path of a URDF file")
         urdf = _resolve_urdf(data["urdf"], toml_path.parent)
     else:
         data, urdf = {}, path.resolve()
+    _check_fields(spec, data)
     try:
         model = pin.buildModelFromUrdf(str(urdf))
     except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
         raise SpelError(3005, f"cannot load URDF {urdf}: {exc}") from exc
+    if "<mimic" in urdf.read_text(encoding="utf-8", errors="replace"):  # Pinocchio would make it a free joint
+        raise SpelError(3005, f"URDF {urdf}: mimic joints are not supported")
     tip = data.get("tip_frame") or model.frames[model.nframes - 1].name
     chain = _extract_chain(model, tip)
     n = model.nq
