@@ -6,6 +6,7 @@ from spel.kinematics.frames import (inv_pose, pose_from_xyzuvw, rot_from_uvw, sl
                                     xyzuvw_from_pose)
 from spel.kinematics.ik import Config, j6flag_of
 from spel.kinematics.robot import load_robot
+from helpers import run_source
 
 
 def test_uvw_convention_is_rz_ry_rx():
@@ -111,6 +112,62 @@ def test_ur5_numeric_ik_converges_from_a_nearby_seed():
     qs, ok = r.solver.solve(r.fk(q)[None], q + 3.0)
     assert ok[0]
     assert np.allclose(r.fk(qs[0]), r.fk(q), atol=1e-6)
+
+
+def _ur5_targets(n: int, seed: int = 1):
+    """(start, target joints) pairs on the UR5: targets within 30 deg of the start in every joint, away from
+    the singular and limit values where another solution may be as near (|J5| and |J3| not within 10 deg of
+    0 or 180, J3 not within 10 deg of its limit)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        q0 = rng.uniform(-150.0, 150.0, 6)
+        qt = q0 + rng.uniform(-30.0, 30.0, 6)
+        regular = [abs(v) % 180.0 for v in (q0[4], qt[4], q0[2], qt[2])]
+        if min(regular) > 10.0 and max(regular) < 170.0:
+            out.append((q0, qt))
+    return out
+
+
+def test_ur5_targets_are_solved_near_the_start():
+    """Damped least squares from the start alone left about one UR5 target in ten unsolved (stalled at a
+    limit) and put some past a wrist singularity on the flipped wrist, or a turn away. Now: every target of the
+    sample is solved, to its pose, within 45 deg of the start in every joint (NumericSolver.NEAR), and the same
+    joints come out of the same call twice."""
+    r = load_robot("ur5")
+    pairs = _ur5_targets(40)
+    for q0, qt in pairs:
+        q, ok = r.solver.solve(r.fk(qt)[None], q0, None, path=False)
+        assert ok[0], (q0, qt)
+        assert np.abs(r.fk(q[0]) - r.fk(qt)).max() < 1e-6
+        assert np.abs(q[0] - q0).max() <= r.solver.NEAR, (q0, qt, q[0])
+    q0, qt = pairs[0]
+    again = [r.solver.solve(r.fk(qt)[None], q0, None, path=False)[0] for _ in range(2)]
+    assert np.array_equal(*again)
+
+
+def test_ur5_target_past_the_wrist_singularity_keeps_the_wrist():
+    """From J5 = 166.1 to a target at J5 = 188.4 (J5 = 180 is singular on the UR5): the start alone converges
+    to the flipped wrist (J4 + 180, J5 171.6, J6 - 180: 152 deg away); the target's own joints, 29 deg away,
+    are the ones chosen."""
+    r = load_robot("ur5")
+    q0 = np.array([-129.5, 108.1, -52.5, 65.2, 166.1, 68.6])
+    qt = np.array([-105.1, 78.9, -46.3, 41.0, 188.4, 96.2])
+    q, ok = r.solver.solve(r.fk(qt)[None], q0, None, path=False)
+    assert ok[0] and np.abs(q[0] - qt).max() < 1e-6
+
+
+def test_a_go_on_the_ur5_takes_the_nearest_solution_on_its_nearest_turns():
+    """From 10 deg on every joint, Here -Z(50) has no solution near the start (1,500 random starts found five
+    solutions, all 164-180 deg away in some joint: the wrist must flip). It used to end at J2 = -335.5, J4 -188.8,
+    J5 350, J6 -170 (turns away); now at the solution nearest to the start (Euclidean, each joint on its
+    nearest turn), found by that search: (10, 24.48, 14.32, 171.20, -10, +-180 from 10)."""
+    src = ("Function main\n  Motor On\n  Go JA(10, 10, 10, 10, 10, 10)\n  Go Here -Z(50)\n"
+           "  Print Agl(1), \" \", Agl(2), \" \", Agl(3), \" \", Agl(4), \" \", Agl(5), \" \", Agl(6)\nFend\n")
+    out, _, _ = run_source(src, robot="ur5")
+    q = np.array([float(v) for v in out.split()])
+    assert np.abs(q[:5] - [10.0, 24.48, 14.32, 171.20, -10.0]).max() < 0.01, q
+    assert abs(abs(q[5] - 10.0) - 180.0) < 0.01, q
 
 
 def test_cx4_ik_is_exact_at_the_wrist_singularity():

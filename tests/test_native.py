@@ -300,7 +300,7 @@ def test_scara_path():
 def test_numeric_path_ik():
     """ur5 NumericSolver.solve(path=True): the C damped least squares vs Pinocchio's on a smooth path (J6 turning
     200 deg) within 1e-9 deg, recovering the joints; an unreachable sample makes it and all after it NaN in both.
-    path=False (targets) stays on Pinocchio: bit-identical results with kernels on and off."""
+    path=False (targets, each on its own) stays on Pinocchio: bit-identical results with kernels on and off."""
     r = load_robot("ur5")
     rng = np.random.default_rng(7)
     s = np.linspace(0.0, 1.0, 301)[:, None]
@@ -315,7 +315,7 @@ def test_numeric_path_ik():
     assert ok[:200].all() and not ok[200:].any()
     (q1, ok1), (q0, ok0) = both(lambda: r.solver.solve(T[::25], Q[0], None, path=False))
     assert np.array_equal(q1, q0, equal_nan=True) and np.array_equal(ok1, ok0)
-    assert ok1.tolist() == [True] * 8 + [False] * 4  # (targets too start from the one before: none after 200)
+    assert ok1.tolist() == [True] * 8 + [False] + [True] * 3  # (targets are each on their own: only 200 fails)
 
 
 def test_profile_samples():

@@ -577,6 +577,8 @@ class NumericSolver(Solver):
         local = pin.ReferenceFrame.LOCAL
         T = units.pose_to_si(np.asarray(T, dtype=np.float64).reshape(-1, 4, 4))
         lo, hi = units.joints_to_si(r.range[:, 0], r.prismatic), units.joints_to_si(r.range[:, 1], r.prismatic)
+        if not path:
+            return self._solve_targets(T, np.asarray(q_ref, dtype=np.float64), lo, hi)
         q = units.joints_to_si(q_ref, r.prismatic).copy()
         q_before = None  # the sample before the last solved one (for the extrapolated start)
         damping = self.DAMPING * np.eye(6)
@@ -599,6 +601,96 @@ class NumericSolver(Solver):
             q_before = solved
             out[k] = units.joints_from_si(q, r.prismatic)
         return out, ~np.isnan(out).any(axis=1)
+
+    #: A target solution within this of the reference joints in every joint (deg or mm) is taken at once;
+    #: a farther one is compared with the solutions from the other starts (``_solve_targets``).
+    NEAR = 45.0
+    #: The starts tried after the reference joints: each joint moved by these (rad; a prismatic joint by a tenth
+    #: of them in m) one at a time, then SEEDS fixed pseudo-random joint vectors; a step of those iterations
+    #: moves no joint more than STEP (rad or m).
+    SPANS = (0.5, 1.0)
+    SEEDS = 8
+    STEP = 0.3
+
+    def _solve_targets(self, T_si, q_ref, lo, hi):
+        """Target poses (N, 4, 4, SI), each on its own: the solution nearest to ``q_ref`` (deg, mm; Euclidean,
+        every revolute joint on its turn nearest ``q_ref`` inside the range) among those found from ``q_ref``
+        and the starts of SPANS and SEEDS; the first one within NEAR of ``q_ref`` in every joint ends the search.
+        From one start damped least squares finds one solution, on whichever branch it falls into (past a
+        wrist singularity, often the flipped wrist), or none (it stalls at a joint limit): from 300 UR5 targets
+        within 30 deg of the start it left 30 unsolved and 7 more than 120 deg away; this way none and 6 (5 of
+        them targets at J3's limit of 180, folded onto themselves). Deterministic: the same starts every call."""
+        import pinocchio as pin
+
+        from . import units
+
+        r = self.robot
+        prismatic = np.asarray(r.prismatic, dtype=bool)
+        q0 = units.joints_to_si(q_ref, r.prismatic)
+
+        def starts():  # (made as they are needed: most targets are solved from the first)
+            yield q0.copy()
+            for span in self.SPANS:
+                for j in range(r.n):
+                    for sign in (1.0, -1.0):
+                        s = q0.copy()
+                        s[j] += sign * span * (0.1 if prismatic[j] else 1.0)
+                        yield np.minimum(np.maximum(s, lo), hi)
+            yield from np.random.default_rng(20261213).uniform(np.maximum(lo, -math.pi), np.minimum(hi, math.pi),
+                                                               (self.SEEDS, r.n))
+
+        out = np.full((len(T_si), r.n), np.nan)
+        for k, Tk in enumerate(T_si):
+            target = pin.SE3(Tk[:3, :3].copy(), Tk[:3, 3].copy())
+            best, best_d = None, math.inf
+            for i, start in enumerate(starts()):
+                q = self._iterate(target, start, lo, hi, None if i == 0 else self.STEP)
+                if q is None:
+                    continue
+                qd = self._nearest_turns(units.joints_from_si(q, r.prismatic), q_ref, ~prismatic)
+                diff = qd - q_ref
+                d = float(diff @ diff)
+                if d < best_d:
+                    best, best_d = qd, d
+                if float(np.abs(diff).max()) <= self.NEAR:
+                    break
+            if best is not None:
+                out[k] = best
+        return out, ~np.isnan(out).any(axis=1)
+
+    def _iterate(self, target, q, lo, hi, step):
+        """Damped least squares from q (SI) to the SE3 ``target``: the joints (SI) once the pose error is below
+        TOL, or None after ITERATIONS; each step clipped to the range and, with ``step``, scaled so that no joint
+        moves more than it."""
+        import pinocchio as pin
+
+        r = self.robot
+        model = r.pin_model
+        data, fid = r._pin_data()
+        local = pin.ReferenceFrame.LOCAL
+        damping = self.DAMPING * np.eye(6)
+        for _ in range(self.ITERATIONS):
+            pin.computeJointJacobians(model, data, q)
+            err = pin.log6(pin.updateFramePlacement(model, data, fid).actInv(target)).vector
+            if math.sqrt(err @ err) < self.TOL:
+                return q
+            J = pin.getFrameJacobian(model, data, fid, local)
+            dq = J.T @ np.linalg.solve(J @ J.T + damping, err)
+            if step is not None:
+                m = float(np.abs(dq).max())
+                if m > step:
+                    dq *= step / m
+            q = np.minimum(np.maximum(q + dq, lo), hi)
+        return None
+
+    def _nearest_turns(self, q, q_ref, revolute):
+        """q (deg, mm) with each revolute joint on its turn (k 360) nearest q_ref inside the range (the same
+        pose)."""
+        rng = self.robot.range
+        out = q.copy()
+        for j in np.nonzero(revolute)[0]:
+            out[j] = float(nearest_turn(q[j], q_ref[j], rng[j, 0], rng[j, 1]))
+        return out
 
 
 def _rot2(th):
