@@ -686,11 +686,20 @@ class NumericSolver(Solver):
     def _nearest_turns(self, q, q_ref, revolute):
         """q (deg, mm) with each revolute joint on its turn (k 360) nearest q_ref inside the range (the same
         pose)."""
-        rng = self.robot.range
-        out = q.copy()
-        for j in np.nonzero(revolute)[0]:
-            out[j] = float(nearest_turn(q[j], q_ref[j], rng[j, 0], rng[j, 1]))
-        return out
+        rng = self.robot.range.tolist()
+        out = q.tolist()
+        ref = np.asarray(q_ref, dtype=np.float64).tolist()
+        for j in np.nonzero(revolute)[0].tolist():  # nearest_turn in Python floats (a handful of joints)
+            lo, hi = rng[j]
+            angle = out[j]
+            k = round((ref[j] - angle) / 360.0)  # (half to even, as np.round)
+            best = angle + 360.0 * k
+            for shift in (0.0, 360.0, -360.0, 720.0, -720.0):
+                cand = angle + 360.0 * (k + shift / 360.0)
+                if not (lo - 1e-9 <= best <= hi + 1e-9) and lo - 1e-9 <= cand <= hi + 1e-9:
+                    best = cand
+            out[j] = best
+        return np.array(out)
 
 
 def _rot2(th):
