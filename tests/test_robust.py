@@ -404,3 +404,18 @@ def test_six_axis_kind_or_spherical_wrist_ik_on_four_joints_is_3005(tmp_path, fi
     with pytest.raises(SpelError) as e:
         load_robot(str(tmp_path / "bad.toml"))
     assert e.value.number == 3005 and "need 6 joints" in str(e.value)
+
+
+def test_a_malformed_urdf_is_3005_with_the_parsers_reason_and_nothing_else(tmp_path, capfd):
+    """urdfdom writes its parse errors on the process's stderr ("Error: ... at line 103 in .../model.cpp");
+    the reason goes into the 3005 message instead, and nothing else reaches stderr."""
+    from spel.kinematics.robot import load_robot
+
+    write(tmp_path / "bad.urdf", "<robot name='x'><link name='a'></robot")
+    write(tmp_path / "none.urdf", "<notarobot/>")
+    for name, reason in (("bad.urdf", "XML_ERROR"), ("none.urdf", "Could not find the 'robot' element")):
+        with pytest.raises(SpelError) as e:
+            load_robot(str(tmp_path / name))
+        assert e.value.number == 3005 and reason in str(e.value) and "model.cpp" not in str(e.value)
+        out, err = capfd.readouterr()
+        assert err == "" and out == ""

@@ -12,8 +12,13 @@ from __future__ import annotations
 
 import importlib.metadata
 import math
+import os
+import re
+import sys
+import tempfile
 import threading
 import tomllib
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -255,6 +260,45 @@ def _check_joint_data(spec: str, robot: RobotModel):
         raise SpelError(3005, f"robot {spec}: kind scara needs 4 joints, one of them prismatic")
 
 
+@contextmanager
+def _native_stderr():
+    """Collect what C++ code writes on file descriptor 2 while the block runs; yields a callable returning the
+    text so far. (Where the descriptor cannot be redirected, nothing is collected.)"""
+    text = ""
+    try:
+        sys.stderr.flush()
+        saved = os.dup(2)
+    except (OSError, ValueError, AttributeError):
+        yield lambda: ""
+        return
+    with tempfile.TemporaryFile() as tmp:
+        os.dup2(tmp.fileno(), 2)
+        restored = False
+
+        def said() -> str:
+            nonlocal text, restored
+            if not restored:
+                os.dup2(saved, 2)
+                restored = True
+                tmp.seek(0)
+                text = tmp.read().decode("utf-8", "replace")
+            return text
+
+        try:
+            yield said
+        finally:
+            said()
+            os.close(saved)
+
+
+def _urdfdom_reason(text: str) -> str:
+    """urdfdom's error lines without their "Error:" and "at line N in FILE.cpp" parts, in one line."""
+    lines = [ln.strip() for ln in text.splitlines()]
+    lines = [ln[len("Error:"):].strip() if ln.startswith("Error:") else ln for ln in lines
+             if ln and not re.match(r"at line \d+ in ", ln)]
+    return "; ".join(lines)
+
+
 def _resolve_urdf(spec: str, base: Path) -> Path:
     if spec.startswith("example-robot-data:"):
         rel = spec.split(":", 1)[1]
@@ -360,10 +404,14 @@ def _load_robot(spec: str = "cx4") -> RobotModel:
     else:
         data, urdf = {}, path.resolve()
     _check_fields(spec, data)
-    try:
-        model = pin.buildModelFromUrdf(str(urdf))
-    except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
-        raise SpelError(3005, f"cannot load URDF {urdf}: {exc}") from exc
+    with _native_stderr() as said:  # (urdfdom prints its parse errors on the process's stderr)
+        try:
+            model = pin.buildModelFromUrdf(str(urdf))
+        except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
+            why = _urdfdom_reason(said()) or str(exc)
+            raise SpelError(3005, f"cannot load URDF {urdf}: {why}") from exc
+    if said():  # a model that loads with warnings: they go where they went
+        sys.stderr.write(said())
     if "<mimic" in urdf.read_text(encoding="utf-8", errors="replace"):  # Pinocchio would make it a free joint
         raise SpelError(3005, f"URDF {urdf}: mimic joints are not supported")
     tip = data.get("tip_frame") or model.frames[model.nframes - 1].name
