@@ -6,6 +6,7 @@ written when a run fails or is interrupted hold every sample up to the stop, onc
 """
 from __future__ import annotations
 
+import math
 import os
 import re
 import signal
@@ -321,11 +322,13 @@ _TIP = _joint("t", "fixed", "l1", "tip", "0.3 0 0", limit=False)
 ODD_URDFS = {
     "no joint": (_urdf(""), "no movable joint"),
     "fixed only": (_urdf(_joint("t", "fixed", "base", "tip", limit=False)), "no movable joint"),
-    "continuous": (_urdf(_joint("a1", "continuous", "base", "l1", limit=False) + _TIP), "'a1'"),
+    "continuous, no velocity": (_urdf(_joint("a1", "continuous", "base", "l1", limit=False) + _TIP),
+                                "vmax of J1 is 0"),
     "floating": (_urdf(_joint("f", "floating", "base", "l0", limit=False) + _joint("a1", "revolute", "l0", "l1")
                        + _TIP), "'f'"),
-    "tree": (_urdf(_joint("a1", "revolute", "base", "l1") + _joint("a2", "revolute", "l1", "l2", "0.3 0 0")
-                   + _joint("b1", "revolute", "base", "r1", "0 0.3 0")), "not a serial chain"),
+    "tree, no tip named": (_urdf(_joint("a1", "revolute", "base", "l1") + _joint("a2", "revolute", "l1", "l2",
+                                                                                 "0.3 0 0")
+                                 + _joint("b1", "revolute", "base", "r1", "0 0.3 0")), "is a tree"),
     "zero axis": (_urdf(_joint("a1", "revolute", "base", "l1", axis="0 0 0") + _TIP), "zero axis"),
     "mimic": (_urdf(_joint("a1", "revolute", "base", "l0") + _joint("a2", "revolute", "l0", "l1", "0.2 0 0",
                                                                    extra='<mimic joint="a1"/>') + _TIP), "mimic"),
@@ -334,9 +337,10 @@ ODD_URDFS = {
 
 @pytest.mark.parametrize("name", sorted(ODD_URDFS))
 def test_a_urdf_the_emulator_cannot_model_is_3005(tmp_path, capsys, name):
-    """URDFs without a movable joint (was an internal error), with continuous or floating joints (was a numpy
-    broadcast message), a tree (was composed as one chain: Here off every real link), a zero axis (was NaN
-    poses) or mimic joints (Pinocchio makes them free) are refused when loaded, saying why."""
+    """URDFs without a movable joint (was an internal error), a floating joint (was a numpy broadcast message), a
+    continuous joint without a velocity limit, a tree without a robot file naming the tip (was composed as one
+    chain: Here off every real link), a zero axis (was NaN poses) or mimic joints on the chain (Pinocchio makes
+    them free) are refused when loaded, saying why."""
     text, why = ODD_URDFS[name]
     write(tmp_path / "r.urdf", text)
     write(tmp_path / "p.prg", "Function main\n  Print Here\nFend\n")
@@ -419,3 +423,52 @@ def test_a_malformed_urdf_is_3005_with_the_parsers_reason_and_nothing_else(tmp_p
         assert e.value.number == 3005 and reason in str(e.value) and "model.cpp" not in str(e.value)
         out, err = capfd.readouterr()
         assert err == "" and out == ""
+
+
+def test_a_continuous_joint_is_revolute_over_ten_turns(tmp_path, capsys):
+    """A continuous joint (Pinocchio models it by cos and sin: two values) is taken as revolute over +-3600 deg:
+    a 2-joint arm turns J1 by 400 deg. By hand: at J1 = 400, J2 = 0 the tip is 0.6 m out along 40 deg."""
+    joints = (_joint("a1", "continuous", "base", "l0", limit=False) + _joint("a2", "revolute", "l0", "l1",
+                                                                              "0.3 0 0") + _TIP)
+    joints = joints.replace('<axis xyz="0 0 1"/></joint>', '<axis xyz="0 0 1"/><limit effort="1" velocity="3"/>'
+                                                           '</joint>', 1)
+    write(tmp_path / "r.urdf", _urdf(joints))
+    write(tmp_path / "p.prg", "Function main\n  Motor On\n  Go JA(400, 0)\n  Print CX(Here), \" \", CY(Here)\n"
+                              "Fend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "r.urdf")
+    assert rc == 0, err
+    x, y = map(float, out.split())
+    assert abs(x - 600 * math.cos(math.radians(40))) < 1e-6 and abs(y - 600 * math.sin(math.radians(40))) < 1e-6
+
+
+def test_a_tree_with_its_tip_named_is_the_chain_to_the_tip(tmp_path, capsys):
+    """A tree (an arm a1-a2 and a branch b1, say a gripper finger) with tip_frame = "tip" in a robot file: the
+    chain to the tip alone (2 joints; b1 held at 0). By hand: JA(90, -90) puts the tip at (0.3, 0.3) m."""
+    joints = (_joint("a1", "revolute", "base", "l0") + _joint("a2", "revolute", "l0", "l1", "0.3 0 0") + _TIP
+              + _joint("b1", "prismatic", "l1", "finger", "0 0.05 0", axis="0 1 0"))
+    write(tmp_path / "tree.urdf", _urdf(joints))
+    write(tmp_path / "tree.toml", 'urdf = "tree.urdf"\ntip_frame = "tip"\n')
+    write(tmp_path / "p.prg", "Function main\n  Motor On\n  Go JA(90, -90)\n  Print CX(Here), \" \", CY(Here)\n"
+                              "Fend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "tree.toml")
+    assert rc == 0, err
+    x, y = map(float, out.split())
+    assert abs(x - 300.0) < 1e-6 and abs(y - 300.0) < 1e-6
+
+
+def test_published_arms_with_a_gripper_and_continuous_joints_run(tmp_path, capsys):
+    """example-robot-data's Panda (a tree: its two fingers; J4's range excludes zero, so the home comes inside
+    it) with tip_frame = "panda_hand", and its Kinova arm (continuous joints): each moves in Go and Move with
+    every sample checked against Pinocchio (--verify-every 1)."""
+    write(tmp_path / "panda.toml", 'urdf = "example-robot-data:panda_description/urdf/panda.urdf"\n'
+                                   'tip_frame = "panda_hand"\n')
+    write(tmp_path / "kinova.toml", 'urdf = "example-robot-data:kinova_description/robots/kinova.urdf"\n')
+    write(tmp_path / "p.prg", "Function main\n  Motor On\n  Go Here +X(20)\n  Move Here +Y(20)\n  Print Agl(1)\n"
+                              "Fend\n")
+    for robot in ("panda.toml", "kinova.toml"):
+        rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / robot, "--verify-every", "1")
+        assert rc == 0 and "2 motions" in err, (robot, err)
+    from spel.kinematics.robot import load_robot
+
+    panda = load_robot(str(tmp_path / "panda.toml"))
+    assert panda.n == 7 and not panda.out_of_range(panda.home).any() and panda.home[3] < 0

@@ -249,7 +249,8 @@ def _check_joint_data(spec: str, robot: RobotModel):
                               ("pulses_per_unit", robot.pulses_per_unit, lambda v: math.isfinite(v) and v != 0)):
         for j, v in enumerate(values.tolist()):
             if not ok(v):
-                raise SpelError(3005, f"robot {spec}: {field} of J{j + 1} is {v:g}, which is not allowed")
+                hint = " (from the URDF: give it in a robot file)" if field in ("vmax", "amax") else ""
+                raise SpelError(3005, f"robot {spec}: {field} of J{j + 1} is {v:g}, which is not allowed{hint}")
     outside = robot.out_of_range(robot.home)
     if outside.any():
         j = int(np.argmax(outside))
@@ -314,12 +315,75 @@ def _resolve_urdf(spec: str, base: Path) -> Path:
     return (base / spec).resolve()
 
 
+#: The range (rad) a continuous URDF joint gets: ten turns either way (it has none; a revolute joint needs one).
+CONTINUOUS_RANGE = 20.0 * math.pi
+
+
+def _build_model(urdf: Path, tip_frame: str | None):
+    """(Pinocchio model, tip frame name) of a URDF: its continuous joints made revolute over CONTINUOUS_RANGE;
+    when it is a tree (a gripper's fingers, a second arm), the chain from the root to the tip frame alone (the
+    other joints locked at their neutral values), which needs ``tip_frame`` (a bare URDF's tip is its last
+    frame, which on a tree may be any branch's); a mimic joint on that chain is refused. Error 3005 for what
+    cannot be modelled."""
+    import xml.etree.ElementTree as ET
+
+    import pinocchio as pin
+
+    text = urdf.read_text(encoding="utf-8", errors="replace") if urdf.is_file() else None
+    mimic: set[str] = set()
+    if text is not None:
+        try:
+            root = ET.fromstring(text)
+        except ET.ParseError:
+            root = None  # (Pinocchio's parser says what is wrong, below)
+        if root is not None:
+            mimic = {j.get("name") for j in root.iter("joint") if j.find("mimic") is not None}
+            continuous = [j for j in root.iter("joint") if j.get("type") == "continuous"]
+            for joint in continuous:
+                joint.set("type", "revolute")
+                limit = joint.find("limit")
+                if limit is None:
+                    limit = ET.SubElement(joint, "limit")
+                limit.set("lower", repr(-CONTINUOUS_RANGE))
+                limit.set("upper", repr(CONTINUOUS_RANGE))
+                for key in ("effort", "velocity"):
+                    limit.set(key, limit.get(key, "0"))  # (a velocity of 0 is refused later: give vmax)
+            if continuous:
+                text = ET.tostring(root, encoding="unicode")
+    with _native_stderr() as said:  # (urdfdom prints its parse errors on the process's stderr)
+        try:
+            model = pin.buildModelFromUrdf(str(urdf)) if text is None else pin.buildModelFromXML(text)
+        except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
+            why = _urdfdom_reason(said()) or str(exc)
+            raise SpelError(3005, f"cannot load URDF {urdf}: {why}") from exc
+    if said():  # a model that loads with warnings: they go where they went
+        sys.stderr.write(said())
+    if model.njoints < 2:
+        raise SpelError(3005, "URDF has no movable joint")
+    tip = tip_frame or model.frames[model.nframes - 1].name
+    fid = model.getFrameId(tip)
+    if fid >= model.nframes:
+        raise SpelError(3005, f"URDF has no frame {tip!r}")
+    frame = model.frames[fid]
+    parent = frame.parentJoint if hasattr(frame, "parentJoint") else frame.parent
+    on_chain = set(model.supports[parent].tolist() if hasattr(model.supports[parent], "tolist")
+                   else list(model.supports[parent]))
+    off_chain = [j for j in range(1, model.njoints) if j not in on_chain]
+    if off_chain:
+        if tip_frame is None:
+            raise SpelError(3005, f"URDF {urdf} is a tree (joint {model.names[off_chain[0]]!r} branches off the "
+                                  f"chain to {tip!r}): name its tip in a robot file (tip_frame = ...)")
+        model = pin.buildReducedModel(model, off_chain, pin.neutral(model))
+    for j in range(1, model.njoints):
+        if model.names[j] in mimic:  # (Pinocchio would make it a free joint)
+            raise SpelError(3005, f"URDF {urdf}: joint {model.names[j]!r} mimics another: not supported")
+    return model, tip
+
+
 def _extract_chain(model, tip_frame: str) -> JointChain:
     """Joint placements and axes of a serial chain, read from Pinocchio at q = 0."""
     import pinocchio as pin
 
-    if model.njoints < 2:
-        raise SpelError(3005, "URDF has no movable joint")
     for j in range(1, model.njoints):
         joint = model.joints[j]
         if joint.nq != 1 or joint.nv != 1:  # continuous (cos, sin), floating, planar, spherical...
@@ -376,8 +440,9 @@ def load_robot(spec: str = "cx4") -> RobotModel:
 def _load_robot(spec: str = "cx4") -> RobotModel:
     """Load a robot by id (``cx4``, ``gx8``, ``ur5``), by TOML path, or from any URDF path.
 
-    A bare URDF gets generic controller data: the URDF's joint limits and velocities, and an assumed
-    acceleration of 5x the velocity per second; its tip is the last frame of the chain.
+    A bare URDF gets generic controller data: the URDF's joint limits and velocities, an assumed acceleration
+    of 5x the velocity per second, and a home at zero (moved into the range where zero is outside it); its tip
+    is the last frame of the chain.
     """
     if spec in _CACHE:
         return _CACHE[spec]
@@ -404,17 +469,7 @@ def _load_robot(spec: str = "cx4") -> RobotModel:
     else:
         data, urdf = {}, path.resolve()
     _check_fields(spec, data)
-    with _native_stderr() as said:  # (urdfdom prints its parse errors on the process's stderr)
-        try:
-            model = pin.buildModelFromUrdf(str(urdf))
-        except Exception as exc:  # Pinocchio raises plain RuntimeError/ValueError
-            why = _urdfdom_reason(said()) or str(exc)
-            raise SpelError(3005, f"cannot load URDF {urdf}: {why}") from exc
-    if said():  # a model that loads with warnings: they go where they went
-        sys.stderr.write(said())
-    if "<mimic" in urdf.read_text(encoding="utf-8", errors="replace"):  # Pinocchio would make it a free joint
-        raise SpelError(3005, f"URDF {urdf}: mimic joints are not supported")
-    tip = data.get("tip_frame") or model.frames[model.nframes - 1].name
+    model, tip = _build_model(urdf, data.get("tip_frame"))
     chain = _extract_chain(model, tip)
     n = model.nq
     if "range" in data:
@@ -431,7 +486,8 @@ def _load_robot(spec: str = "cx4") -> RobotModel:
         urdf_path=urdf,
         tip_frame=tip,
         ik_kind=data.get("ik", "numeric"),
-        home=np.array(data.get("home", [0.0] * n), dtype=float),
+        # without a home: zero, moved into the range where zero is outside it (Panda's J4 is -176..-4 deg)
+        home=np.array(data["home"], dtype=float) if "home" in data else np.clip(np.zeros(n), rng[:, 0], rng[:, 1]),
         range=rng,
         vmax=vmax,
         amax=amax,
