@@ -472,3 +472,19 @@ def test_published_arms_with_a_gripper_and_continuous_joints_run(tmp_path, capsy
 
     panda = load_robot(str(tmp_path / "panda.toml"))
     assert panda.n == 7 and not panda.out_of_range(panda.home).any() and panda.home[3] < 0
+
+
+def test_a_numeric_target_outside_the_joint_range_is_4001_naming_the_joint(tmp_path, capsys):
+    """An XYZ gantry (prismatic joints of +-500 mm): X 600 has a solution, J1 = 600, outside the range: 4001
+    naming J1 and its value (the solver keeps to the range, and used to say 4010, no solution); a point out of
+    any reach would still be 4010."""
+    joints = "".join(_joint(n, "prismatic", p, c, axis=a).replace('lower="-3" upper="3"', 'lower="-0.5" upper="0.5"')
+                     for n, p, c, a in (("x", "base", "l0", "1 0 0"), ("y", "l0", "l1", "0 1 0"),
+                                        ("z", "l1", "l2", "0 0 1")))
+    write(tmp_path / "g.urdf", _urdf(joints + _joint("t", "fixed", "l2", "tip", limit=False)))
+    write(tmp_path / "p.prg", "Function main\n  Motor On\n  Go XY(600, 0, 100, 0, 0, 0)\nFend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "g.urdf")
+    assert rc == 1 and "error 4001" in err and "J1 would be 600.000" in err, err
+    write(tmp_path / "q.prg", "Function main\n  Motor On\n  Go XY(100, 0, 100, 90, 0, 0)\nFend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "q.prg", "--robot", tmp_path / "g.urdf")
+    assert rc == 1 and "error 4010" in err, err  # (a gantry cannot turn the tool: no solution at all)

@@ -619,7 +619,9 @@ class NumericSolver(Solver):
         From one start damped least squares finds one solution, on whichever branch it falls into (past a
         wrist singularity, often the flipped wrist), or none (it stalls at a joint limit): from 300 UR5 targets
         within 30 deg of the start it left 30 unsolved and 7 more than 120 deg away; this way none and 6 (5 of
-        them targets at J3's limit of 180, folded onto themselves). Deterministic: the same starts every call."""
+        them targets at J3's limit of 180, folded onto themselves). Deterministic: the same starts every call.
+        When no start finds a solution inside the range, one from ``q_ref`` without the range is returned (out
+        of range: the motion's range check then reports it, 4001, instead of "no solution", 4010)."""
         import pinocchio as pin
 
         from . import units
@@ -654,6 +656,10 @@ class NumericSolver(Solver):
                     best, best_d = qd, d
                 if float(np.abs(diff).max()) <= self.NEAR:
                     break
+            if best is None:  # none inside the range: one outside it (unclamped), for the range check to name
+                q = self._iterate(target, q0.copy(), np.full_like(lo, -np.inf), np.full_like(hi, np.inf), self.STEP)
+                if q is not None:
+                    best = self._nearest_turns(units.joints_from_si(q, r.prismatic), q_ref, ~prismatic)
             if best is not None:
                 out[k] = best
         return out, ~np.isnan(out).any(axis=1)
