@@ -469,7 +469,8 @@ class Controller:
 
         Refusals before the motion raise at once; a refusal along the path is in ``run.error`` and the samples
         up to it are kept (the caller waits for them, then raises). ``tick_limit``: the simulated time limit (in
-        ticks); a motion that would run past it is refused (2990) before it is sampled.
+        ticks; inf for a motion that may stop early); a huge motion that would run past it is refused (2990)
+        before it is sampled (``motion.kernels.SAMPLE_BUDGET``).
         """
         if not self.motor:
             raise MotionError(2559, f"{command.capitalize()}: the motor is off (Motor On first)")

@@ -60,6 +60,43 @@ def test_a_motion_that_cannot_end_before_the_time_limit_is_2990_before_it_is_sam
     assert [m.command for m in ctl.motions] == ["go", "move"]
 
 
+def test_a_motion_that_may_stop_early_is_not_refused_for_the_time_limit():
+    """A 200 s Move with Till, stopped after 2 s by another task: it runs under a 60 s limit (Till, Sense, CP On
+    and Pass can end a motion before its time law, so they are never refused before they start)."""
+    src = ("Function main\n  Motor On\n  Go XY(300, -100, 400, 0, 0, 180)\n  SpeedS 1\n  AccelS 100, 100\n"
+           "  Xqt setter\n  Move XY(300, 100, 400, 0, 0, 180) Till MemSw(1) = On\n  Print TillOn\nFend\n"
+           "Function setter\n  Wait 2\n  MemOn 1\nFend\n")
+    out, ctl, _ = run_source(src, max_time=60.0)
+    assert out.split() == ["True"] and ctl.motions[-1].ticks * ctl.dt < 3.0
+
+
+def test_the_refusal_before_sampling_counts_from_now_and_allows_an_end_at_the_limit(monkeypatch):
+    """With HUGE_MOTION lowered to 10 samples: after a Go, a Move whose last sample lands exactly on the limit
+    runs; one sample more is refused at its line before it is sampled; a Move shorter than HUGE_MOTION is
+    sampled and stopped by the clock (2990 during it, the Move recorded); and the budget is gone once a motion
+    is planned (a run without a limit after one with it is not refused)."""
+    import spel.motion.kernels as mk
+
+    monkeypatch.setattr(mk, "HUGE_MOTION", 10)
+    dt = 0.01
+    go = "  Motor On\n  Power High\n  Go XY(300, 0, 350, 0, 0, 180)\n  SpeedS 100\n  AccelS 1000, 1000\n"
+    move = "  Move XY(300, 100, 350, 0, 0, 180)\n"  # 100 mm: 0.1 s + 0.9 s + 0.1 s = 1.1 s, 110 samples
+    _, ctl, _ = run_source(body(go), dt=dt)
+    go_ticks = ctl.motions[0].ticks
+    _, ctl, _ = run_source(body(go + move), dt=dt, max_time=(go_ticks + 110) * dt)
+    assert [m.ticks for m in ctl.motions] == [go_ticks, 110]
+    e = error_of(body(go + move), dt=dt, max_time=(go_ticks + 109) * dt)
+    assert e.number == 2990 and e.span.line == 7 and "1.1 s" in str(e)
+    monkeypatch.setattr(mk, "HUGE_MOTION", 1000)
+    with pytest.raises(SpelError) as ei:
+        run_source(body(go + move), dt=dt, max_time=(go_ticks + 50) * dt)
+    assert ei.value.number == 2990 and ei.value.span.line == 7
+    monkeypatch.setattr(mk, "HUGE_MOTION", 10)
+    assert mk.SAMPLE_BUDGET.get() is None
+    _, ctl, _ = run_source(body(go + move), dt=dt)
+    assert [m.ticks for m in ctl.motions] == [go_ticks, 110]
+
+
 # ---- arrays -------------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("decl, ok", [
     ("  Integer a(1999)", True),          # 2000 elements: the local limit

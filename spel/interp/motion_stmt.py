@@ -14,6 +14,8 @@ A refusal along the path is raised when the clock reaches the sample where the c
 """
 from __future__ import annotations
 
+import math
+
 from ..errors import SpelRuntimeError
 from ..points import Point
 from ..syntax import ast as A
@@ -121,10 +123,13 @@ def run_motion(interp, frame, command, targets, span, *, till=None, sense=None, 
     wait = ctl.must_wait(command)
     if wait:
         sched.sleep(wait)
-    run = ctl.motion(command, targets, line=line, file=span.file, now_tick=sched.tick, tick_limit=sched.max_ticks,
-                     **kw)
     till_cond = _condition(interp, frame, till, ctl.till_default)
     sense_cond = _condition(interp, frame, sense, ctl.sense_default) if command == "jump" else None
+    # a motion that may end before its time law does (Till, Sense, CP On's hand-over, Pass) is never refused for
+    # the time limit before it starts (Controller.motion's tick_limit)
+    stoppable = till_cond is not None or sense_cond is not None or kw.get("cp") or ctl.cp_on or command == "pass"
+    run = ctl.motion(command, targets, line=line, file=span.file, now_tick=sched.tick,
+                     tick_limit=math.inf if stoppable else sched.max_ticks, **kw)
     find_cond = _condition(interp, frame, find, ctl.find_default)
     ctl.posfound = False if find_cond is not None else ctl.posfound
 

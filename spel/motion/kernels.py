@@ -18,21 +18,23 @@ from ..errors import MotionError
 _I4 = np.eye(4)
 
 
-#: The most samples a time law may have while a motion is planned (None: no limit). The controller sets it to
-#: the ticks left before the simulated time limit: a time law of more is refused with error 2990 before anything
-#: is allocated, since such a motion could not end in time, and sampling it (a 300 mm Move at SpeedS 0.1 is 3
-#: million samples) would cost gigabytes first.
+#: The ticks left before the simulated time limit while a motion is planned (None: no limit), set by the
+#: controller. A time law of more samples than that, and more than HUGE_MOTION, is refused with error 2990
+#: before anything is allocated: it could not end in time, and sampling it (a 300 mm Move at SpeedS 0.1 is 3
+#: million samples, about a gigabyte of poses) would cost the memory first. A shorter one is sampled as before
+#: (the clock then stops it at the limit, after any refusal along its path).
 SAMPLE_BUDGET: contextvars.ContextVar = contextvars.ContextVar("spel_sample_budget", default=None)
+HUGE_MOTION = 1_000_000
 
 
 def sample_count(duration: float, dt: float) -> int:
     """Samples k dt (k = 1..n) of a motion lasting ``duration``: n = ceil(duration / dt), 0 for no duration;
-    more than ``SAMPLE_BUDGET`` is error 2990."""
+    more than ``SAMPLE_BUDGET`` and HUGE_MOTION is error 2990."""
     if not duration > 0:
         return 0
     n = duration / dt - 1e-9
     budget = SAMPLE_BUDGET.get()
-    if budget is not None and n > budget:
+    if budget is not None and n > budget and n > HUGE_MOTION:
         raise MotionError(2990, f"simulated time limit reached: this motion takes {duration:.6g} s, more than the "
                                 f"{budget * dt:.6g} s left (--max-time)")
     return int(math.ceil(n))
