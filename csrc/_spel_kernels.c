@@ -345,8 +345,8 @@ done:
 
 /* ---- SCARA IK ----------------------------------------------------------------------------------------- */
 
-/* scara(T (n,4,4), q_ref (4,), c (11,): J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs, the reach
- * tolerance; hand_l,
+/* scara(T (n,4,4), q_ref (4,), c (12,): J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs, the reach
+ * tolerance, the tilt tolerance (sin); hand_l,
  * path, revolute_mask, lo (4,), hi (4,), out (n,4)): ScaraSolver.solve: J1, J2 from the XY of the
  * quill, J3 from Z, J4 from U; NaN where out of reach or tilted; on a path the revolute joints made continuous
  * from q_ref, else each on the turn nearest q_ref inside [lo, hi]. */
@@ -354,7 +354,7 @@ static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     KERNEL_ENTRY("scara", 9, 6);
     Py_ssize_t n;
     if (get_poses_rows(args[0], &b[0], args[8], &b[5], 4, &n) < 0 || get_buf(args[1], &b[1], 4, 'd', 0, "q_ref") < 0 ||
-        get_buf(args[2], &b[2], 11, 'd', 0, "c") < 0 || get_buf(args[6], &b[3], 4, 'd', 0, "lo") < 0 ||
+        get_buf(args[2], &b[2], 12, 'd', 0, "c") < 0 || get_buf(args[6], &b[3], 4, 'd', 0, "lo") < 0 ||
         get_buf(args[7], &b[4], 4, 'd', 0, "hi") < 0)
         goto done;
     int hand_l = PyObject_IsTrue(args[3]), path = PyObject_IsTrue(args[4]);
@@ -363,7 +363,7 @@ static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs
     const double *T = D(b[0]), *q_ref = D(b[1]), *c = D(b[2]), *lo = D(b[3]), *hi = D(b[4]);
     double *q = D(b[5]);
     double c1x = c[0], c1y = c[1], a1 = c[2], a2 = c[3], z0 = c[4], u0 = c[5];
-    double s0 = c[6], s1 = c[7], s2 = c[8], s3 = c[9];
+    double s0 = c[6], s1 = c[7], s2 = c[8], s3 = c[9], tilt = c[11];
     for (Py_ssize_t k = 0; k < n; k++) {
         const double *t = T + 16 * k;
         double *o = q + 4 * k;
@@ -379,7 +379,8 @@ static PyObject *k_scara(PyObject *self, PyObject *const *args, Py_ssize_t nargs
         o[1] = q2d * s1;
         o[2] = (t[11] - z0) * s2;
         o[3] = q4 * s3;
-        if (!reach || fabs(t[10] - 1.0) > 1e-9) o[0] = o[1] = o[2] = o[3] = NAN; /* a SCARA tool has no tilt */
+        if (!reach || fabs(t[10] - 1.0) > 1e-9 || hypot(t[2], t[6]) > tilt) /* a SCARA tool has no tilt */
+            o[0] = o[1] = o[2] = o[3] = NAN;
     }
     if (path) {
         unwrap_columns(q, n, 4, q_ref, mask);

@@ -170,6 +170,36 @@ def test_a_go_on_the_ur5_takes_the_nearest_solution_on_its_nearest_turns():
     assert abs(abs(q[5] - 10.0) - 180.0) < 0.01, q
 
 
+def test_ur5_target_from_a_start_past_a_turn_lands_on_the_target():
+    """From J1 = 325.68 (near a turn) to a target 61 deg lower: without the nearest-turn step the solution came
+    out with J1 360 away and the wrist flipped; with it, the target's own joints."""
+    r = load_robot("ur5")
+    q0 = np.array([325.68, 100.55, -27.84, 142.1, 27.62, 79.76])
+    qt = np.array([264.92, 34.91, -91.6, 162.86, -49.85, -16.25])
+    q, ok = r.solver.solve(r.fk(qt)[None], q0, None, path=False)
+    assert ok[0] and np.abs(q[0] - qt).max() < 1e-6
+
+
+def test_ur5_targets_beyond_reach_are_refused_without_a_search_and_solutions_are_remembered(monkeypatch):
+    """A target farther from the base than the arm's links reach (the sum of their lengths) has no solution:
+    refused without an iteration. A solved target asked again from the same joints is not solved again."""
+    r = load_robot("ur5")
+    S = r.solver
+    q0 = np.array([10.0, -80.0, 70.0, -60.0, -80.0, 20.0])
+    far = r.fk(q0)
+    far[:3, 3] *= (S._reach_m * 1000.0 + 1.0) / np.linalg.norm(far[:3, 3])  # 1 mm beyond the bound
+    calls = []
+    original = type(S)._iterate
+    monkeypatch.setattr(type(S), "_iterate", lambda self, *a, **k: calls.append(1) or original(self, *a, **k))
+    q, ok = S.solve(far[None], q0, None, path=False)
+    assert not ok[0] and calls == []
+    qt = q0 + [25.0, -5.0, 10.0, 5.0, 15.0, -20.0]
+    first = S.solve(r.fk(qt)[None], q0 + 0.5, None, path=False)[0]
+    n = len(calls)
+    again = S.solve(r.fk(qt)[None], q0 + 0.5, None, path=False)[0]
+    assert n > 0 and len(calls) == n and np.array_equal(first, again) and np.abs(first[0] - qt).max() < 1e-6
+
+
 def test_cx4_ik_is_exact_at_the_wrist_singularity():
     # J5 = 0 exactly: only J4 + J6 is determined; the solution must still reproduce the pose (a 100 mm tool
     # magnifies any error in J4 + J6)

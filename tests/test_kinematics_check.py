@@ -140,3 +140,20 @@ def test_cli_verify_options():
     bad = subprocess.run([sys.executable, "-m", "spel", "run", str(PROGRAMS / "paper_ecp.prg"), "--verify-every",
                           "0"], capture_output=True, text=True)
     assert bad.returncode == 2 and "at least 1" in bad.stderr
+
+
+def test_a_scara_target_tilted_beyond_the_checks_tolerance_is_unreachable():
+    """A SCARA's tool cannot tilt: V = 0.001 deg was let through (|cos| - 1 is only 1.5e-10) and dropped by the
+    IK unseen, so --verify found the pose 0.001 deg off (2993). Now such a target is unreachable (4010), and a
+    tilt below the tolerance (1e-6 deg: sin 1.7e-8) is still taken, with and without the kernels."""
+    from spel import native
+
+    for on in (True, False):
+        with native.use_kernels(on):
+            with pytest.raises(SpelError) as e:
+                run_source("Function main\n  Motor On\n  Go XY(300, 0, -50, 0, 0.001, 0)\nFend\n", robot="gx8",
+                           verify=1)
+            assert e.value.number == 4010
+            _, ctl, _ = run_source("Function main\n  Motor On\n  Go XY(300, 0, -50, 0, 0.000001, 0)\nFend\n",
+                                   robot="gx8", verify=1)
+            assert len(ctl.motions) == 1

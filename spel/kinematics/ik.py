@@ -35,6 +35,9 @@ WRIST_EPS = 1e-9
 #: stretch, taught by joints, comes back through FK with |cos| up to ~2e-12 above 1 (the model's axes meet to
 #: ~1e-10 mm), and must not be refused as out of reach.
 REACH_EPS = 1e-9
+#: The most a SCARA target may tilt (sin of the angle between its Z and the robot's: 1e-7, 6e-6 deg); a pose
+#: tilted more is unreachable. (|cos| alone let 0.0026 deg through, which the IK then dropped unseen.)
+SCARA_TILT = 1e-7
 #: Samples per block in batch kinematics: the arrays stay in cache and numpy's (3n, 3) @ (3, 3) products stay
 #: below the size at which OpenBLAS starts threads (slower on a busy 2-core machine, docs/semantics.md).
 CHUNK = 4096
@@ -506,7 +509,8 @@ class ScaraSolver(Solver):
 
     @cached_property
     def _kernel_consts(self) -> np.ndarray:
-        return np.array([*self.c1, self.a1, self.a2, self.z0, self.u0, *self.signs, REACH_EPS], dtype=np.float64)
+        return np.array([*self.c1, self.a1, self.a2, self.z0, self.u0, *self.signs, REACH_EPS, SCARA_TILT],
+                        dtype=np.float64)
 
     def solve(self, T, q_ref, config: Config | None = None, path: bool = False):
         T = np.asarray(T, dtype=np.float64).reshape(-1, 4, 4)
@@ -527,8 +531,8 @@ class ScaraSolver(Solver):
         s = self.signs
         q = np.stack([q1d * s[0], q2d * s[1], (T[:, 2, 3] - self.z0) * s[2], q4 * s[3]], axis=1)
         q[~reach] = np.nan
-        # a SCARA tool has no tilt: V and W must be 0
-        tilted = np.abs(T[:, 2, 2] - 1.0) > 1e-9
+        # a SCARA tool has no tilt: V and W must be 0 (within SCARA_TILT: sin of the tilt, 6e-6 deg)
+        tilted = (np.abs(T[:, 2, 2] - 1.0) > 1e-9) | (np.hypot(T[:, 0, 2], T[:, 1, 2]) > SCARA_TILT)
         q[tilted] = np.nan
         q = self._turns(q, q_ref, path, config)
         return q, ~np.isnan(q).any(axis=1)
@@ -611,6 +615,9 @@ class NumericSolver(Solver):
     SPANS = (0.5, 1.0)
     SEEDS = 8
     STEP = 0.3
+    #: Iterations from each further start: nine in ten of those that converge do within 60 (UR5, random
+    #: starts); the rest would cost 200 each on the targets that have no solution.
+    START_ITERATIONS = 60
 
     def _solve_targets(self, T_si, q_ref, lo, hi):
         """Target poses (N, 4, 4, SI), each on its own: the solution nearest to ``q_ref`` (deg, mm; Euclidean,
@@ -642,32 +649,61 @@ class NumericSolver(Solver):
                                                                (self.SEEDS, r.n))
 
         out = np.full((len(T_si), r.n), np.nan)
+        memo = r.__dict__.setdefault("_numeric_target_cache", {})
+        ref_key = np.asarray(q_ref, dtype=np.float64).tobytes()
         for k, Tk in enumerate(T_si):
-            target = pin.SE3(Tk[:3, :3].copy(), Tk[:3, 3].copy())
-            best, best_d = None, math.inf
-            for i, start in enumerate(starts()):
-                q = self._iterate(target, start, lo, hi, None if i == 0 else self.STEP)
-                if q is None:
-                    continue
-                qd = self._nearest_turns(units.joints_from_si(q, r.prismatic), q_ref, ~prismatic)
-                diff = qd - q_ref
-                d = float(diff @ diff)
-                if d < best_d:
-                    best, best_d = qd, d
-                if float(np.abs(diff).max()) <= self.NEAR:
-                    break
-            if best is None:  # none inside the range: one outside it (unclamped), for the range check to name
-                q = self._iterate(target, q0.copy(), np.full_like(lo, -np.inf), np.full_like(hi, np.inf), self.STEP)
-                if q is not None:
-                    best = self._nearest_turns(units.joints_from_si(q, r.prismatic), q_ref, ~prismatic)
-            if best is not None:
-                out[k] = best
+            out[k] = remember(memo, (Tk.tobytes(), ref_key), lambda: self._solve_one_target(Tk, q_ref, q0, lo, hi,
+                                                                                          starts, prismatic))
         return out, ~np.isnan(out).any(axis=1)
 
-    def _iterate(self, target, q, lo, hi, step):
+    @cached_property
+    def _reach_m(self) -> float | None:
+        """An upper bound (m) of the flange's distance from the base origin: the lengths of every placement and of
+        the tip; None when a prismatic joint makes it depend on the range."""
+        if np.asarray(self.robot.prismatic).any():
+            return None
+        chain = self.robot.chain
+        return float(sum(np.linalg.norm(M[:3, 3]) for M in chain.placements) + np.linalg.norm(chain.tip[:3, 3]))
+
+    def _solve_one_target(self, Tk, q_ref, q0, lo, hi, starts, prismatic) -> np.ndarray:
+        """The joints (deg, mm) of one target pose (SI) by ``_solve_targets``' search; NaN without a solution.
+        (A revolute arm's target beyond its reach has none: no search.)"""
+        import pinocchio as pin
+
+        from . import units
+
+        r = self.robot
+        nan = np.full(r.n, np.nan)
+        reach = self._reach_m
+        if reach is not None and float(np.linalg.norm(Tk[:3, 3])) > reach * (1.0 + 1e-9) + 1e-12:
+            return nan
+        target = pin.SE3(Tk[:3, :3].copy(), Tk[:3, 3].copy())
+        best, best_d = None, math.inf
+        for i, start in enumerate(starts()):
+            q = (self._iterate(target, start, lo, hi, None) if i == 0 else
+                 self._iterate(target, start, lo, hi, self.STEP, self.START_ITERATIONS))
+            if q is None:
+                continue
+            qd = self._nearest_turns(units.joints_from_si(q, r.prismatic), q_ref, ~prismatic)
+            diff = qd - q_ref
+            d = float(diff @ diff)
+            if d < best_d:
+                best, best_d = qd, d
+            if float(np.abs(diff).max()) <= self.NEAR:
+                break
+        if best is None:  # none inside the range: one outside it (unclamped), for the range check to name
+            q = self._iterate(target, q0.copy(), np.full_like(lo, -np.inf), np.full_like(hi, np.inf), self.STEP)
+            if q is not None:
+                best = self._nearest_turns(units.joints_from_si(q, r.prismatic), q_ref, ~prismatic)
+        if best is None:
+            return nan
+        best.flags.writeable = False  # (remembered)
+        return best
+
+    def _iterate(self, target, q, lo, hi, step, iterations=None):
         """Damped least squares from q (SI) to the SE3 ``target``: the joints (SI) once the pose error is below
-        TOL, or None after ITERATIONS; each step clipped to the range and, with ``step``, scaled so that no joint
-        moves more than it."""
+        TOL, or None after ``iterations`` (default ITERATIONS); each step clipped to the range and, with
+        ``step``, scaled so that no joint moves more than it."""
         import pinocchio as pin
 
         r = self.robot
@@ -675,7 +711,7 @@ class NumericSolver(Solver):
         data, fid = r._pin_data()
         local = pin.ReferenceFrame.LOCAL
         damping = self.DAMPING * np.eye(6)
-        for _ in range(self.ITERATIONS):
+        for _ in range(iterations or self.ITERATIONS):
             pin.computeJointJacobians(model, data, q)
             err = pin.log6(pin.updateFramePlacement(model, data, fid).actInv(target)).vector
             if math.sqrt(err @ err) < self.TOL:

@@ -62,7 +62,7 @@ def scara(T, q_ref, consts, hand_l: bool, path: bool, revolute_mask: int, lo, hi
     """Joints (N, 4) of SCARA quill poses T (N, 4, 4) on one hand (``ScaraSolver.solve``): NaN out of reach
     or tilted; on a path the revolute joints made continuous from ``q_ref``, else each on the turn nearest it
     inside [lo, hi]. ``consts``: J1's axis x, y, a1, a2, z0 (mm), u0 (deg), the 4 joint signs, the reach
-    tolerance. None when the kernels are off."""
+    tolerance, the tilt tolerance (sin). None when the kernels are off."""
     k = native.kernels()
     if k is None:
         return None
