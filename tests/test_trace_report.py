@@ -1,5 +1,6 @@
 """``spel run --report``: per-motion rows worked out by hand, and the cycle time equal to the trace's end."""
 import json
+from pathlib import PurePath
 
 import pytest
 
@@ -101,3 +102,17 @@ def test_a_project_report_names_the_file_of_each_motion(tmp_path):
     status, _, err = spel("run", tmp_path / "Side.prg", "--function", "side", "--report")
     assert status == 0, err
     assert err.splitlines()[1].split()[:3] == ["1", "3", "Go"]
+
+
+def test_two_files_of_one_name_keep_their_paths_in_the_report(tmp_path):
+    """Main.prg in two folders (a program given as both): names alone would read the same, so the paths stay."""
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    (tmp_path / "a" / "Main.prg").write_text("Function main\n    Motor On\n    Go XY(300, 0, 350, 0, 0, 180)\n"
+                                             "    Call side\nFend\n")
+    (tmp_path / "b" / "Main.prg").write_text("Function side\n    Go XY(300, 100, 350, 0, 0, 180)\nFend\n")
+    status, _, err = spel("run", tmp_path / "a" / "Main.prg", tmp_path / "b" / "Main.prg", "--report")
+    assert status == 0, err
+    rows = err.splitlines()[1:3]
+    assert rows[0].split()[1].endswith(str(PurePath("a", "Main.prg")) + ":3")
+    assert rows[1].split()[1].endswith(str(PurePath("b", "Main.prg")) + ":2")

@@ -39,7 +39,20 @@ class MotionRow:
     peak_tcp_speed: float  # mm/s
     peak_joint_speed_pct: float  # % of the joint's vmax
     peak_joint: int  # 1-based
-    file: str = ""  # the source file of the motion's statement (its name, without folders)
+    file: str = ""  # the source file of the motion's statement: its name, or its path where two names clash
+
+
+def _short_names(rows: list[MotionRow]) -> list[MotionRow]:
+    """Each row's file as its name alone (``Main.prg``), unless two different files of the run share that
+    name: then their paths as given."""
+    by_name: dict[str, set] = {}
+    for r in rows:
+        by_name.setdefault(PurePath(r.file).name, set()).add(r.file)
+    for r in rows:
+        name = PurePath(r.file).name
+        if len(by_name[name]) == 1:
+            r.file = name
+    return rows
 
 
 class _Peaks:
@@ -96,8 +109,8 @@ class MotionReport:
             pk = self.peaks.get(i, _Peaks())
             name = COMMAND_NAMES.get(rec.command, rec.command.capitalize()) + (" ECP" if pk.ecp else "")
             out.append(MotionRow(i, rec.line, name, rec.start_tick * self.dt, rec.ticks * self.dt, pk.distance,
-                                 float(rec.length), pk.tcp, pk.joint_pct, pk.joint, PurePath(rec.file).name))
-        return out
+                                 float(rec.length), pk.tcp, pk.joint_pct, pk.joint, rec.file))
+        return _short_names(out)
 
     def table(self) -> str:
         """The report as a text table; when the motions come from more than one file, each line number is
