@@ -341,7 +341,9 @@ class Controller:
             raise SpelRuntimeError(2222, f"Local {p.local} is not defined")
         if p.joints is not None:
             return self.tcp_pose(np.asarray(p.joints, dtype=np.float64))
-        return self.locals[p.local] @ p.pose  # (also for Local 0: the product makes a -0.0 of the pose 0.0)
+        if p.local == 0:  # Local 0 is the identity: its product with the pose, remembered by the point
+            return p.pose_in_local0
+        return self.locals[p.local] @ p.pose
 
     def target_of(self, p: Point) -> Target:
         if p.joints is not None:

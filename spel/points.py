@@ -27,6 +27,7 @@ TOOL_AXES = ("tlx", "tly", "tlz", "tlu", "tlv", "tlw")
 FLAG_WORDS = {"r": ("hand", "R"), "l": ("hand", "L"), "a": ("elbow", "A"), "b": ("elbow", "B"),
               "f": ("wrist", "F"), "nf": ("wrist", "NF")}
 _FLAG_NUM = re.compile(r"^j([46])f(\d+)$", re.I)
+_IDENTITY = np.eye(4)
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,14 @@ class Point:
         """4x4 pose (mm) in the point's local frame; computed once per point and read-only (a point is a value:
         ``Go P1`` in a loop asks the same point's pose every time)."""
         T = pose_from_xyzuvw(*self.coords)
+        T.flags.writeable = False
+        return T
+
+    @cached_property
+    def pose_in_local0(self) -> np.ndarray:
+        """The pose through Local 0's frame, the identity: ``eye(4) @ pose``, bit for bit as that product gives it
+        (a -0.0 may come out 0.0, which decides the sign of U or W at 180); computed once, read-only."""
+        T = _IDENTITY @ self.pose
         T.flags.writeable = False
         return T
 
