@@ -97,6 +97,19 @@ def test_the_refusal_before_sampling_counts_from_now_and_allows_an_end_at_the_li
     assert [m.ticks for m in ctl.motions] == [go_ticks, 110]
 
 
+def test_a_motion_another_task_may_end_is_not_refused_for_the_time_limit(monkeypatch):
+    """A Move too long for the time left, while another task runs (it may Quit All, as here after 0.5 s): not
+    refused before it starts (HUGE_MOTION lowered to 10 samples so that the Move counts as huge)."""
+    import spel.motion.kernels as mk
+
+    monkeypatch.setattr(mk, "HUGE_MOTION", 10)
+    src = ("Function main\n  Motor On\n  Power High\n  Go XY(300, 0, 350, 0, 0, 180)\n  SpeedS 10\n"
+           "  Xqt quitter\n  Move XY(300, 100, 350, 0, 0, 180)\n  Print \"not reached\"\nFend\n"
+           "Function quitter\n  Wait 0.5\n  Quit All\nFend\n")
+    out, ctl, _ = run_source(src, dt=0.01, max_time=10.0)  # (the Go takes 6.5 s, the Move 10 s)
+    assert "not reached" not in out and [m.command for m in ctl.motions] == ["go", "move"]
+
+
 # ---- arrays -------------------------------------------------------------------------------------------------
 @pytest.mark.parametrize("decl, ok", [
     ("  Integer a(1999)", True),          # 2000 elements: the local limit

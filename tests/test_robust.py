@@ -485,6 +485,34 @@ def test_a_numeric_target_outside_the_joint_range_is_4001_naming_the_joint(tmp_p
     write(tmp_path / "p.prg", "Function main\n  Motor On\n  Go XY(600, 0, 100, 0, 0, 0)\nFend\n")
     rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "g.urdf")
     assert rc == 1 and "error 4001" in err and "J1 would be 600.000" in err, err
+    # a Move there too is refused before it starts (it used to run to the range's edge, then say 4010)
+    write(tmp_path / "m.prg", "Function main\n  Motor On\n  Move XY(600, 0, 100, 0, 0, 0)\nFend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "m.prg", "--robot", tmp_path / "g.urdf")
+    assert rc == 1 and "error 4001" in err and "J1 would be 600.000" in err and "0 motions" in err, err
     write(tmp_path / "q.prg", "Function main\n  Motor On\n  Go XY(100, 0, 100, 90, 0, 0)\nFend\n")
     rc, out, err = spel(capsys, "run", tmp_path / "q.prg", "--robot", tmp_path / "g.urdf")
     assert rc == 1 and "error 4010" in err, err  # (a gantry cannot turn the tool: no solution at all)
+
+
+def test_odd_but_valid_urdfs_and_tips(tmp_path, capsys):
+    """A URDF with a default XML namespace (its continuous joint still found and rewritten), a joint range wholly
+    beyond 180 deg (the further IK starts come from inside it: was an internal error), and a tip_frame on the
+    root link (3005: was an internal error at the first motion)."""
+    joints = (_joint("a1", "continuous", "base", "l0", limit=False) + _joint("a2", "revolute", "l0", "l1", "0.3 0 0")
+              + _TIP).replace('<axis xyz="0 0 1"/></joint>', '<axis xyz="0 0 1"/><limit effort="1" velocity="3"/>'
+                                                            '</joint>', 1)
+    write(tmp_path / "ns.urdf", _urdf(joints).replace('<robot name="r">', '<robot name="r" xmlns="http://x/urdf">'))
+    write(tmp_path / "p.prg", "Function main\n  Motor On\n  Go JA(400, 0)\n  Print CX(Here)\nFend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "ns.urdf")
+    assert rc == 0 and abs(float(out) - 600 * math.cos(math.radians(40))) < 1e-6, err
+    odd = joints.replace('<limit effort="1" velocity="3"/>', "", 1).replace("continuous", "revolute", 1)
+    odd = odd.replace('<limit lower="-3" upper="3"', '<limit lower="3.4" upper="6.1"', 1)
+    write(tmp_path / "odd.urdf", _urdf(odd.replace('<axis xyz="0 0 1"/></joint>',
+                                                   '<axis xyz="0 0 1"/><limit lower="3.4" upper="6.1" effort="1" '
+                                                   'velocity="3"/></joint>', 1)))
+    write(tmp_path / "q.prg", "Function main\n  Motor On\n  Go XY(0, 500, 0, 0, 0, 0)\nFend\n")
+    rc, out, err = spel(capsys, "run", tmp_path / "q.prg", "--robot", tmp_path / "odd.urdf")
+    assert rc == 1 and ("error 4010" in err or "error 4001" in err), err
+    write(tmp_path / "root.toml", 'urdf = "ns.urdf"\ntip_frame = "base"\n')
+    rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "root.toml")
+    assert rc == 1 and "error 3005" in err and "root link" in err, err

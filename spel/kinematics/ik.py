@@ -645,8 +645,10 @@ class NumericSolver(Solver):
                         s = q0.copy()
                         s[j] += sign * span * (0.1 if prismatic[j] else 1.0)
                         yield np.minimum(np.maximum(s, lo), hi)
-            yield from np.random.default_rng(20261213).uniform(np.maximum(lo, -math.pi), np.minimum(hi, math.pi),
-                                                               (self.SEEDS, r.n))
+            a, b = np.maximum(lo, -math.pi), np.minimum(hi, math.pi)
+            outside = a > b  # (a range wholly beyond +-180 deg, or a prismatic one beyond +-pi m)
+            a, b = np.where(outside, lo, a), np.where(outside, np.minimum(hi, lo + 2.0 * math.pi), b)
+            yield from np.random.default_rng(20261213).uniform(a, b, (self.SEEDS, r.n))
 
         out = np.full((len(T_si), r.n), np.nan)
         memo = r.__dict__.setdefault("_numeric_target_cache", {})

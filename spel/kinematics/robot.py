@@ -264,17 +264,31 @@ def _check_joint_data(spec: str, robot: RobotModel):
 @contextmanager
 def _native_stderr():
     """Collect what C++ code writes on file descriptor 2 while the block runs; yields a callable returning the
-    text so far. (Where the descriptor cannot be redirected, nothing is collected.)"""
+    text so far. (Where the descriptor cannot be redirected, nothing is collected. Descriptor 2 is the
+    process's: one block at a time, and what other threads write meanwhile is collected too.)"""
+    with _STDERR_LOCK:  # (fd 2 is the process's: two loads at once would restore each other's copy)
+        yield from _native_stderr_locked()
+
+
+_STDERR_LOCK = threading.Lock()
+
+
+def _native_stderr_locked():
     text = ""
     try:
         sys.stderr.flush()
-        saved = os.dup(2)
+        tmp = tempfile.TemporaryFile()
     except (OSError, ValueError, AttributeError):
         yield lambda: ""
         return
-    with tempfile.TemporaryFile() as tmp:
-        os.dup2(tmp.fileno(), 2)
+    with tmp:
+        try:
+            saved = os.dup(2)
+        except OSError:
+            yield lambda: ""
+            return
         restored = False
+        os.dup2(tmp.fileno(), 2)
 
         def said() -> str:
             nonlocal text, restored
@@ -337,6 +351,9 @@ def _build_model(urdf: Path, tip_frame: str | None):
         except ET.ParseError:
             root = None  # (Pinocchio's parser says what is wrong, below)
         if root is not None:
+            for element in root.iter():  # local names: a URDF may declare a default namespace
+                if isinstance(element.tag, str) and "}" in element.tag:
+                    element.tag = element.tag.split("}", 1)[1]
             mimic = {j.get("name") for j in root.iter("joint") if j.find("mimic") is not None}
             continuous = [j for j in root.iter("joint") if j.get("type") == "continuous"]
             for joint in continuous:
@@ -368,6 +385,8 @@ def _build_model(urdf: Path, tip_frame: str | None):
     parent = frame.parentJoint if hasattr(frame, "parentJoint") else frame.parent
     on_chain = set(model.supports[parent].tolist() if hasattr(model.supports[parent], "tolist")
                    else list(model.supports[parent]))
+    if parent == 0:
+        raise SpelError(3005, f"URDF {urdf}: frame {tip!r} is on the root link, before any movable joint")
     off_chain = [j for j in range(1, model.njoints) if j not in on_chain]
     if off_chain:
         if tip_frame is None:

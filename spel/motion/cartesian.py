@@ -89,6 +89,11 @@ def plan_cp_path(req: MotionRequest, path, orient, angle: float) -> Trajectory:
     q_end, ok = req.robot.solver.solve(req.flange_from_tcp(end)[None], req.q0, None, path=False)
     if not ok[0]:
         raise MotionError(4010, "Target cannot be reached: no inverse kinematics solution")
+    outside = req.robot.out_of_range(q_end[0])
+    if outside.any():  # (a numeric target's only solution: the path solver keeps to the range, 4010 midway)
+        j = int(np.argmax(outside))
+        lo, hi = req.robot.range[j]
+        raise MotionError(4001, f"J{j + 1} would be {q_end[0, j]:.3f}, outside its range {lo:g} to {hi:g}")
     length = path.length
     sp = req.speeds
     if req.rot:
