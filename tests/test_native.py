@@ -380,7 +380,7 @@ def test_ptp_paths(rid):
         assert (on.error is None) == (off.error is None) and on.ticks == off.ticks
         assert (on.duration, on.decel_start) == (off.duration, off.decel_start)
         assert np.array_equal(on.q, off.q) and np.array_equal(on.progress, off.progress)  # the same operations
-        close(on.travel, off.travel)  # (the chord comes from FK: compiled and numpy FK agree to ~1e-12)
+        close(on.length, off.length)  # (the chord comes from FK: compiled and numpy FK agree to ~1e-12)
     # the edge cases, worked out by hand: outside -> outside and beyond the tolerance are refused; the edges of
     # the tolerance are inside; 5e-13 is no move (no sample), 2e-12 a move
     *_, out_out, at_lo, at_hi, past, no_move, move = results

@@ -125,12 +125,14 @@ def run_motion(interp, frame, command, targets, span, *, till=None, sense=None, 
         sched.sleep(wait)
     till_cond = _condition(interp, frame, till, ctl.till_default)
     sense_cond = _condition(interp, frame, sense, ctl.sense_default) if command == "jump" else None
-    # a motion that may end before its time law does (Till, Sense, CP On's hand-over, Pass) is never refused for
-    # the time limit before it starts (Controller.motion's tick_limit)
-    stoppable = (till_cond is not None or sense_cond is not None or kw.get("cp") or ctl.cp_on or command == "pass"
-                 or sum(t.state != "done" for t in sched.tasks.values()) > 1)  # (another task may Quit it)
-    run = ctl.motion(command, targets, line=line, file=span.file, now_tick=sched.tick,
-                     tick_limit=math.inf if stoppable else sched.max_ticks, **kw)
+    # a motion that may end before its time law does (Till, Sense, CP On's hand-over, Pass, another task that may
+    # Quit it) is never refused for the time limit before it starts (Controller.motion's tick_limit)
+    tick_limit = sched.max_ticks
+    if tick_limit != math.inf and (
+            till_cond is not None or sense_cond is not None or kw.get("cp") or ctl.cp_on or command == "pass"
+            or (len(sched.tasks) > 1 and sum(t.state != "done" for t in sched.tasks.values()) > 1)):
+        tick_limit = math.inf
+    run = ctl.motion(command, targets, line=line, file=span.file, now_tick=sched.tick, tick_limit=tick_limit, **kw)
     find_cond = _condition(interp, frame, find, ctl.find_default)
     ctl.posfound = False if find_cond is not None else ctl.posfound
 

@@ -127,8 +127,7 @@ def plan_jump(req: MotionRequest) -> Trajectory:
     down = plan_joint_move(_sub(req, q_over, None, speeds=req.speeds.approach()), q1)
     z_up, z_over = float(req.tcp_from_joints(q_up)[2, 3]), float(req.tcp_from_joints(q_over)[2, 3])
     for s, dz in ((up, z_up - z0), (down, z1 - z_over)):  # vertical moves: travel is the Z distance
-        if s.travel is not None:
-            s.travel = s.progress * abs(dz)
+        s.travel = s.progress * abs(dz)
     return compose(req, up, span, down)
 
 

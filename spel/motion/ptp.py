@@ -67,8 +67,9 @@ def plan_joint_move(req: MotionRequest, q1: np.ndarray) -> Trajectory:
     (x0, y0, z0), (x1, y1, z1) = req.tcp_position(q0), req.tcp_position(q1)
     dx, dy, dz = x1 - x0, y1 - y0, z1 - z0
     chord = math.sqrt(dx * dx + dy * dy + dz * dz)
+    # (no ``travel``: nothing times itself by a PTP motion's distance but Jump's arch, which sets its own)
     return Trajectory(q=q, duration=duration, decel_start=decel_start, length=chord, error=error, progress=s,
-                      travel=s * chord, stop=joint_stopper(q, q0.copy(), r, sp, dt), q_start=q0, dt=dt)
+                      stop=joint_stopper(q, q0.copy(), r, sp, dt), q_start=q0, dt=dt)
 
 
 def _interpolate(s, q0, q1, delta):
