@@ -222,6 +222,7 @@ def test_declared_dll_function_is_3006_naming_it():
 
 
 def test_an_empty_endless_loop_meets_the_step_limit():
+    """The step limit's own number, 2991, as at a statement (it was Epson's Wait timeout, 2280, here)."""
     with pytest.raises(SpelError) as ei:
         run_source("Function main\n  Do\n  Loop\nFend\n", max_steps=1000)
-    assert ei.value.number == 2280 and "step limit" in ei.value.message
+    assert ei.value.number == 2991 and "step limit" in ei.value.message and ei.value.span.line == 2

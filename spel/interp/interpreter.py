@@ -392,7 +392,7 @@ class Interpreter:
         """One loop iteration counts as a statement (an empty ``Do ... Loop`` still meets the step limit)."""
         self.steps += 1
         if self.steps > self.max_steps:
-            raise SpelRuntimeError(2280, f"step limit reached ({self.max_steps:g} statements)")
+            raise SpelRuntimeError(2991, f"step limit reached ({self.max_steps:g} statements)")
         if frame.task.quit:
             raise TaskQuit()
 
