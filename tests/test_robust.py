@@ -287,11 +287,26 @@ def test_unicode_digits_never_crash_the_lexer(text):
     (("home = [0, 0, 0, 0, 0, 0]", "home = [0, inf, 0, 0, 0, 0]"), "home of J2 is inf"),
     (("18204.4444]", "0]"), "pulses_per_unit of J6 is 0"),
     (("vmax = [450, 450, 515, 559, 570, 852]", "vmax = [450, 450, 515, 559, 570]"), "wrong length"),
+    (('urdf = "cx4.urdf"', "urdf = 5"), "urdf must be"),
+    (('ik = "spherical_wrist"', 'ik = ["numeric"]'), "ik must be"),
+    (('kind = "6axis"', 'kind = "delta"'), "kind must be"),
+    (("max_load = 5.0", 'max_load = "5"'), "max_load"), (("max_load = 5.0", "max_load = [5]"), "max_load"),
+    (("max_load = 5.0", "max_load = -1"), "max_load"), (("max_load = 5.0", "max_load = nan"), "max_load"),
+    (("max_load = 5.0", "max_load = true"), "max_load"),
+    (('tip_frame = "flange"', "tip_frame = 7"), "tip_frame"),
+    (("home = [0, 0, 0, 0, 0, 0]", "home = [0, 0, 0, 0, 0, 1000]"), "home of J6 is 1000, outside"),
+    (("vmax = [450,", "vmax = [inf,"), "vmax of J1 is inf"), (("vmax = [450,", "vmax = [1e-4,"), "vmax of J1"),
+    (("amax = [2818.38,", "amax = [1e-300,"), "amax of J1"),
+    (('kind = "6axis"', 'kind = "scara"'), "kind scara needs 4 joints"),
 ])
-def test_a_robot_file_with_impossible_joint_data_is_3005(tmp_path, edit, why):
-    """A robot file the user wrote with a negative, zero or NaN maximum, a range upside down, an infinite home or
-    a zero pulse resolution is refused when loaded (3005, naming the field and joint), not a crash at the first
-    motion (a negative vmax used to end in an internal error)."""
+def test_a_robot_file_with_impossible_data_is_3005(tmp_path, edit, why):
+    """A robot file the user wrote with a negative, zero, NaN, infinite or tiny maximum, a range upside down, an
+    infinite home or one outside the range, a zero pulse resolution, fields of the wrong type or value, or a
+    kind that does not fit the joints is refused when loaded (3005, naming the field and joint). Several were
+    internal errors (a negative vmax at the first Go, urdf = 5, ik = [..], max_load = "5" at the first Weight);
+    others were accepted and misbehaved later (an infinite vmax made Go a motion of no sample, a 1e-4 vmax a
+    motion of years of samples, home outside the range failed the first motion, kind scara on a 6-axis arm
+    printed 4 coordinates)."""
     import shutil
 
     from spel.kinematics.robot import _robots_dir, load_robot
@@ -359,37 +374,6 @@ def test_a_serial_urdf_of_three_joints_runs(tmp_path, capsys):
     rc, out, err = spel(capsys, "run", tmp_path / "p.prg", "--robot", tmp_path / "r.urdf")
     assert rc == 0, err
     assert out.split() == ["20", "10"]
-
-
-@pytest.mark.parametrize("edit, why", [
-    (('urdf = "cx4.urdf"', "urdf = 5"), "urdf must be"),
-    (('ik = "spherical_wrist"', 'ik = ["numeric"]'), "ik must be"),
-    (('kind = "6axis"', 'kind = "delta"'), "kind must be"),
-    (("max_load = 5.0", 'max_load = "5"'), "max_load"), (("max_load = 5.0", "max_load = [5]"), "max_load"),
-    (("max_load = 5.0", "max_load = -1"), "max_load"), (("max_load = 5.0", "max_load = nan"), "max_load"),
-    (("max_load = 5.0", "max_load = true"), "max_load"),
-    (('tip_frame = "flange"', "tip_frame = 7"), "tip_frame"),
-    (("home = [0, 0, 0, 0, 0, 0]", "home = [0, 0, 0, 0, 0, 1000]"), "home of J6 is 1000, outside"),
-    (("vmax = [450,", "vmax = [inf,"), "vmax of J1 is inf"), (("vmax = [450,", "vmax = [1e-4,"), "vmax of J1"),
-    (("amax = [2818.38,", "amax = [1e-300,"), "amax of J1"),
-    (('kind = "6axis"', 'kind = "scara"'), "kind scara needs 4 joints"),
-])
-def test_a_robot_file_with_a_wrong_field_is_3005_not_a_crash(tmp_path, edit, why):
-    """Fields of the wrong type or value: several were internal errors (urdf = 5, ik = [..], max_load = "5" at
-    the first Weight), others were accepted and misbehaved later (an infinite vmax made Go a motion of no
-    sample, a 1e-4 vmax a motion of years of samples, home outside the range failed the first motion, kind scara
-    on a 6-axis arm printed 4 coordinates)."""
-    import shutil
-
-    from spel.kinematics.robot import _robots_dir, load_robot
-
-    src = (_robots_dir() / "cx4.toml").read_text()
-    assert edit[0] in src
-    shutil.copy(_robots_dir() / "cx4.urdf", tmp_path / "cx4.urdf")
-    (tmp_path / "bad.toml").write_text(src.replace(edit[0], edit[1], 1))
-    with pytest.raises(SpelError) as e:
-        load_robot(str(tmp_path / "bad.toml"))
-    assert e.value.number == 3005 and why in str(e.value)
 
 
 @pytest.mark.parametrize("field", ["kind", "ik"])

@@ -40,12 +40,16 @@ def tcp_poses(robot, q, tool, base=None) -> np.ndarray:
 def worst_mismatch(robot, q, want, tool, base=None) -> tuple[float, float, int]:
     """(position mm, rotation deg, row) of the worst difference between ``want`` (m, 4, 4), the TCP poses in base
     coordinates the joints ``q`` (m, n) were solved for, and :func:`tcp_poses` of ``q``. A NaN anywhere counts
-    as infinitely wrong. The rotation difference is the angle of W^T T, atan2(|its axis vector| / 2,
-    (trace - 1) / 2): exact from 0 to 180 deg."""
+    as infinitely wrong."""
     W = np.asarray(want, dtype=np.float64).reshape(-1, 4, 4)
     if len(W) == 0:
         return 0.0, 0.0, -1
-    T = tcp_poses(robot, q, tool, base)
+    return _worst(tcp_poses(robot, q, tool, base), W)
+
+
+def _worst(T, W) -> tuple[float, float, int]:
+    """``worst_mismatch`` of the poses T against W (both (m, 4, 4)). The rotation difference is the angle of
+    W^T T, atan2(|its axis vector| / 2, (trace - 1) / 2): exact from 0 to 180 deg."""
     dp = np.linalg.norm(T[:, :3, 3] - W[:, :3, 3], axis=1)
     E = np.swapaxes(W[:, :3, :3], 1, 2) @ T[:, :3, :3]
     axis = np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0], E[:, 1, 0] - E[:, 0, 1]], axis=1)
@@ -64,10 +68,11 @@ def mismatch(robot, q, want, tool, base=None) -> tuple[float, float, int] | None
     W = np.asarray(want, dtype=np.float64).reshape(-1, 4, 4)
     if len(W) == 0:
         return None
-    D = np.abs(tcp_poses(robot, q, tool, base)[:, :3, :] - W[:, :3, :])  # NaN fails the comparisons
+    T = tcp_poses(robot, q, tool, base)
+    D = np.abs(T[:, :3, :] - W[:, :3, :])  # NaN fails the comparisons
     if (D[:, :, 3] <= POSITION_TOL_MM / math.sqrt(3.0)).all() and (D[:, :, :3] <= _ROT_ENTRY_TOL).all():
         return None
-    worst = worst_mismatch(robot, q, W, tool, base)
+    worst = _worst(T, W)
     return None if within_tolerance(worst[0], worst[1]) else worst
 
 

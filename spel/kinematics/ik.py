@@ -629,8 +629,6 @@ class NumericSolver(Solver):
         them targets at J3's limit of 180, folded onto themselves). Deterministic: the same starts every call.
         When no start finds a solution inside the range, one from ``q_ref`` without the range is returned (out
         of range: the motion's range check then reports it, 4001, instead of "no solution", 4010)."""
-        import pinocchio as pin
-
         from . import units
 
         r = self.robot
@@ -733,16 +731,8 @@ class NumericSolver(Solver):
         rng = self.robot.range.tolist()
         out = q.tolist()
         ref = np.asarray(q_ref, dtype=np.float64).tolist()
-        for j in np.nonzero(revolute)[0].tolist():  # nearest_turn in Python floats (a handful of joints)
-            lo, hi = rng[j]
-            angle = out[j]
-            k = round((ref[j] - angle) / 360.0)  # (half to even, as np.round)
-            best = angle + 360.0 * k
-            for shift in (0.0, 360.0, -360.0, 720.0, -720.0):
-                cand = angle + 360.0 * (k + shift / 360.0)
-                if not (lo - 1e-9 <= best <= hi + 1e-9) and lo - 1e-9 <= cand <= hi + 1e-9:
-                    best = cand
-            out[j] = best
+        for j in np.nonzero(revolute)[0].tolist():  # (Python floats: a handful of joints)
+            out[j] = _nearest_turn_one(out[j], ref[j], *rng[j])
         return np.array(out)
 
 

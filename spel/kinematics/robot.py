@@ -383,8 +383,7 @@ def _build_model(urdf: Path, tip_frame: str | None):
         raise SpelError(3005, f"URDF has no frame {tip!r}")
     frame = model.frames[fid]
     parent = frame.parentJoint if hasattr(frame, "parentJoint") else frame.parent
-    on_chain = set(model.supports[parent].tolist() if hasattr(model.supports[parent], "tolist")
-                   else list(model.supports[parent]))
+    on_chain = set(model.supports[parent])  # the joints from the root to the tip's
     if parent == 0:
         raise SpelError(3005, f"URDF {urdf}: frame {tip!r} is on the root link, before any movable joint")
     off_chain = [j for j in range(1, model.njoints) if j not in on_chain]

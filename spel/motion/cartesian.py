@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import MotionError
 from ..kinematics.frames import Slerp, inv_pose, make_pose, slerp_between
-from .base import MotionRequest, Trajectory, decel_distances, finish, left_mul, profile_samples
+from .base import MotionRequest, Trajectory, check_joint_path, decel_distances, finish, left_mul, profile_samples
 from .kernels import cp_poses
 from .paths import CirclePath, LinePath
 from .profiles import Trapezoid
@@ -89,11 +89,9 @@ def plan_cp_path(req: MotionRequest, path, orient, angle: float) -> Trajectory:
     q_end, ok = req.robot.solver.solve(req.flange_from_tcp(end)[None], req.q0, None, path=False)
     if not ok[0]:
         raise MotionError(4010, "Target cannot be reached: no inverse kinematics solution")
-    outside = req.robot.out_of_range(q_end[0])
-    if outside.any():  # (a numeric target's only solution: the path solver keeps to the range, 4010 midway)
-        j = int(np.argmax(outside))
-        lo, hi = req.robot.range[j]
-        raise MotionError(4001, f"J{j + 1} would be {q_end[0, j]:.3f}, outside its range {lo:g} to {hi:g}")
+    _, outside = check_joint_path(req.robot, req.q0, q_end, req.dt, cp=False)  # (4001 before anything moves:
+    if outside is not None:  # a numeric target's only solution; the path solver keeps to the range, 4010 midway)
+        raise outside
     length = path.length
     sp = req.speeds
     if req.rot:
